@@ -1,0 +1,31 @@
+# Set-up and the two jobs the README names. Every target is idempotent.
+PYTHON ?= python3
+VENV   := .venv
+BIN    := $(VENV)/bin
+STAMP  := $(VENV)/.installed
+
+.PHONY: install test lint reproduce quick clean
+
+$(BIN)/python:
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --upgrade pip
+
+$(STAMP): pyproject.toml | $(BIN)/python
+	$(BIN)/python -m pip install --quiet -e '.[test]'
+	touch $(STAMP)
+
+install: $(STAMP)
+
+test: install
+	$(BIN)/ruff check .
+	$(BIN)/python -m pytest -q
+
+lint: install
+	$(BIN)/ruff check .
+
+quick: install
+	$(BIN)/coop-sa solve simple --k 2 --planner exact
+	$(BIN)/coop-sa policy simple --k 2
+
+clean:
+	rm -rf $(VENV) build *.egg-info

@@ -1,0 +1,44 @@
+"""The ``coop-sa`` command line. Each command lives in its own module with a ``register``.
+
+User errors (``CoopSAError``) print one line on stderr and exit with status 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+
+from coop_sa.errors import CoopSAError
+
+# Modules under coop_sa.cli that define ``register(subparsers)``; each adds its commands.
+COMMAND_MODULES = ["spec", "solve", "policy"]
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="coop-sa",
+        description="Shared autonomy as MOMDPs: model, solve, play, record, estimate, compare.",
+    )
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
+    for name in COMMAND_MODULES:
+        module = importlib.import_module(f"coop_sa.cli.{name}")
+        module.register(sub)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return int(args.func(args) or 0)
+    except CoopSAError as exc:
+        print(f"coop-sa: error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("coop-sa: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,98 @@
+"""Play one episode of any coop-sa AEC game with an arbiter and operator policies.
+
+A coop-sa game is a PettingZoo AEC environment whose first agent (``arbiter_0``) picks, each
+round, which operator acts next, and whose unwrapped env has ``abstract_state() -> str``: the
+observable state the arbiter plans on (the label of the MOMDP's observable state). This
+runner knows no particular game; ``play``, tournaments and the recorder all go through it.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from coop_sa.agents import Arbiter, OperatorPolicy
+
+ARBITER = "arbiter_0"
+
+
+@dataclass
+class Step:
+    agent: str
+    action: Any
+    state_before: str
+    state_after: str
+    rewards: dict[str, float]
+
+
+@dataclass
+class EpisodeResult:
+    seed: int
+    total_reward: float
+    steps: list[Step] = field(default_factory=list)
+    choices: list[int] = field(default_factory=list)
+    info: dict = field(default_factory=dict)
+
+    @property
+    def n_rounds(self) -> int:
+        return len(self.choices)
+
+
+def policy_rngs(seed: int, agents: list[str]) -> dict[str, np.random.Generator]:
+    """One independent generator per agent, derived from the episode seed (same seed, same
+    draws, whatever the other agents do)."""
+    children = np.random.SeedSequence(seed).spawn(len(agents))
+    return {a: np.random.default_rng(c) for a, c in zip(agents, children, strict=True)}
+
+
+def run_episode(env, arbiter: Arbiter, operators: dict[str, OperatorPolicy], seed: int,
+                on_step: Callable[[Step, Any], None] | None = None,
+                options: dict | None = None) -> EpisodeResult:
+    """Play one episode; ``operators`` maps agent names (``human_0``...) to policies.
+
+    ``on_step(step, env)`` is called after every agent's step (the recorder hooks in here).
+    The team reward is the arbiter's cumulative reward (every agent gets the same one).
+    """
+    env.reset(seed=seed, options=options)
+    base = env.unwrapped
+    agents = list(env.possible_agents)
+    if agents[0] != ARBITER:
+        raise ValueError(f"a coop-sa game's first agent must be {ARBITER!r}, got {agents[0]!r}")
+    missing = [a for a in agents[1:] if a not in operators]
+    if missing:
+        raise ValueError(f"no policy for agents {missing}")
+    rngs = policy_rngs(seed, agents)
+    arbiter.reset(rngs[ARBITER], len(agents) - 1)
+    for name in agents[1:]:
+        operators[name].reset(rngs[name])
+    result = EpisodeResult(seed=seed, total_reward=0.0)
+    choice = None
+    for agent in env.agent_iter():
+        obs, _, term, trunc, _ = env.last()
+        if term or trunc:
+            env.step(None)
+            continue
+        before = base.abstract_state()
+        if agent == ARBITER:
+            mask = obs.get("action_mask") if isinstance(obs, dict) else None
+            choice = int(arbiter.act(before, mask))
+            result.choices.append(choice)
+            action: Any = choice
+        else:
+            action = operators[agent].act(obs)
+        env.step(action)
+        after = base.abstract_state()
+        rewards = {a: float(r) for a, r in env.rewards.items()}
+        result.total_reward += rewards.get(ARBITER, 0.0)
+        step = Step(agent=agent, action=action, state_before=before, state_after=after,
+                    rewards=rewards)
+        result.steps.append(step)
+        if agent != ARBITER:
+            arbiter.observe(choice, after)
+        if on_step is not None:
+            on_step(step, env)
+    result.info = dict(getattr(base, "episode_info", lambda: {})())
+    return result

@@ -1,0 +1,82 @@
+"""One registry for games, operators and arbiters.
+
+A name resolves, in order, to: a built-in of this project, an installed entry point of the
+group (``coop_sa.games``, ``coop_sa.operators``, ``coop_sa.arbiters``), or a
+``package.module:Name`` path. That is also how a user's own game, player or arbiter plugs in.
+"""
+
+from __future__ import annotations
+
+import importlib
+from importlib.metadata import entry_points
+from typing import Any
+
+from coop_sa.errors import PluginError
+
+GROUPS = ("games", "operators", "arbiters")
+
+# Built-ins, as "module:attribute" strings so that nothing is imported before it is needed.
+_BUILTINS: dict[str, dict[str, str]] = {"games": {}, "operators": {}, "arbiters": {}}
+
+
+def register_builtin(group: str, name: str, target: str) -> None:
+    """Declare a built-in ``name`` of ``group`` living at ``target`` ("module:attr")."""
+    if group not in GROUPS:
+        raise ValueError(f"unknown registry group {group!r}; groups are {GROUPS}")
+    _BUILTINS[group][name] = target
+
+
+def _load_path(target: str) -> Any:
+    module_name, _, attr = target.partition(":")
+    if not module_name or not attr:
+        raise PluginError(f"{target!r} is not of the form package.module:Name")
+    try:
+        module = importlib.import_module(module_name)
+    except ImportError as exc:
+        raise PluginError(f"cannot import module {module_name!r} for {target!r}: {exc}") from None
+    obj = module
+    for part in attr.split("."):
+        try:
+            obj = getattr(obj, part)
+        except AttributeError:
+            raise PluginError(f"module {module_name!r} has no attribute {attr!r}") from None
+    return obj
+
+
+def names(group: str) -> list[str]:
+    """Every name the group knows: built-ins and installed entry points."""
+    _ensure_builtins()
+    found = set(_BUILTINS[group])
+    found.update(ep.name for ep in entry_points(group=f"coop_sa.{group}"))
+    return sorted(found)
+
+
+def resolve(group: str, name: str) -> Any:
+    """The object that ``name`` stands for in ``group``; a PluginError names what is missing."""
+    if group not in GROUPS:
+        raise ValueError(f"unknown registry group {group!r}; groups are {GROUPS}")
+    _ensure_builtins()
+    if name in _BUILTINS[group]:
+        return _load_path(_BUILTINS[group][name])
+    for ep in entry_points(group=f"coop_sa.{group}"):
+        if ep.name == name:
+            try:
+                return ep.load()
+            except Exception as exc:  # a broken third-party package
+                raise PluginError(f"entry point {name!r} of coop_sa.{group} failed: {exc}") from None
+    if ":" in name:
+        return _load_path(name)
+    known = ", ".join(names(group)) or "none"
+    raise PluginError(f"unknown {group[:-1]} {name!r}; known: {known}; or give package.module:Name")
+
+
+_loaded = False
+
+
+def _ensure_builtins() -> None:
+    """Import the modules that declare built-ins (once)."""
+    global _loaded
+    if _loaded:
+        return
+    _loaded = True
+    importlib.import_module("coop_sa.builtins")
