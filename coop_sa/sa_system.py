@@ -150,6 +150,23 @@ class SASystem:
             prob=np.array(pr, dtype=float), reward=np.array(rw, dtype=float), terminal=terminal,
             discount=self.discount, horizon=self.horizon, name=self.name)
 
+    def merged(self) -> SASystem:
+        """The same system with each hidden operator's profiles merged into one, weighted by
+        its initial belief: the single-model MDP baseline (what the paper's SA-MDP for Angry
+        Birds does). Profile dynamics of a merged operator are trivial."""
+        ops = []
+        for op in self.operators:
+            if not op.hidden:
+                ops.append(op)
+                continue
+            perf = np.einsum("j,jst->st", op.initial, op.performance)[None]
+            ops.append(OperatorModel(name=op.name, profiles=("merged",), performance=perf,
+                                     initial=np.ones(1), hidden=False))
+        return SASystem(env_states=self.env_states, initial_env=self.initial_env, operators=ops,
+                        terminal=self.terminal, enter_reward=self.enter_reward,
+                        action_reward=self.action_reward, discount=self.discount,
+                        horizon=self.horizon, name=f"{self.name}[merged]", meta=dict(self.meta))
+
     def to_mdp(self) -> TabularMOMDP:
         """The SA-MDP (Def 7): every profile observable."""
         return self.to_momdp(hidden=[])

@@ -1,0 +1,31 @@
+"""``coop-sa policy``: print the optimal history-dependent policy as a tree."""
+
+from __future__ import annotations
+
+from coop_sa.models import load_model
+
+
+def register(sub) -> None:
+    p = sub.add_parser("policy", help="print the exact optimal history-dependent policy",
+                       description="Solve MODEL exactly and print its optimal policy as a tree "
+                                   "of observations, beliefs and actions (Figure 4 for "
+                                   "'simple --k 2').")
+    p.add_argument("model", help="'simple' or a TOML spec file")
+    p.add_argument("--k", type=int, default=None, help="number of tasks of 'simple' (default 2)")
+    p.add_argument("--param", action="append", metavar="NAME=VALUE",
+                   help="override a parameter of a built-in model (repeatable)")
+    p.add_argument("--horizon", type=int, default=None, help="override the model's horizon")
+    p.add_argument("--max-depth", type=int, default=None,
+                   help="print the tree to this depth only")
+    p.set_defaults(func=run)
+
+
+def run(args) -> int:
+    from planners.exact import format_policy, solve_exact
+
+    model = load_model(args.model, args.k, args.param).to_momdp()
+    sol = solve_exact(model, horizon=args.horizon)
+    print(f"{model.name}: optimal value {sol.value:.6g}")
+    for line in format_policy(model, sol.policy(args.max_depth)):
+        print(line)
+    return 0

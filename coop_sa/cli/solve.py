@@ -1,0 +1,121 @@
+"""``coop-sa solve``: solve a model at its initial belief with one of the planners."""
+
+from __future__ import annotations
+
+import json
+import time
+
+import numpy as np
+
+from coop_sa.errors import ParameterError
+from coop_sa.models import load_model
+
+
+def register(sub) -> None:
+    p = sub.add_parser("solve", help="solve a model (exact, value iteration or POMCP)",
+                       description="Solve MODEL at its initial belief and print the value, the "
+                                   "first action and the Q value of every action.")
+    p.add_argument("model", help="'simple' or a TOML spec file")
+    p.add_argument("--k", type=int, default=None, help="number of tasks of 'simple' (default 2)")
+    p.add_argument("--param", action="append", metavar="NAME=VALUE",
+                   help="override a parameter of a built-in model (repeatable)")
+    p.add_argument("--planner", choices=["exact", "vi", "pomcp"], default="exact",
+                   help="exact belief-tree solver (default), value iteration on the SA-MDP, "
+                        "or POMCP")
+    p.add_argument("--mdp", choices=["merged", "observed"], default="merged",
+                   help="vi only: which SA-MDP — hidden profiles merged into one by the prior "
+                        "(the paper's MDP baseline; default) or observed (Def 7; an oracle)")
+    p.add_argument("--horizon", type=int, default=None,
+                   help="exact/vi: override the model's horizon")
+    p.add_argument("--sims", type=int, default=None,
+                   help="pomcp: simulations (default 10000 if --seconds is not given)")
+    p.add_argument("--seconds", type=float, default=None, help="pomcp: time budget")
+    p.add_argument("--seed", type=int, default=0, help="pomcp: random seed (default 0)")
+    p.add_argument("--c", type=float, default=None,
+                   help="pomcp: UCB1 exploration constant (default: the reward range)")
+    p.add_argument("--depth", type=int, default=None,
+                   help="pomcp: maximum search depth (default: horizon or discount-based)")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.set_defaults(func=run)
+
+
+def _q_dict(model, q) -> dict:
+    return {lab: (None if not np.isfinite(v) else float(v))
+            for lab, v in zip(model.action_labels, q, strict=True)}
+
+
+def run(args) -> int:
+    system = load_model(args.model, args.k, args.param)
+    model = system.to_momdp()
+    start = time.perf_counter()
+    if args.planner == "exact":
+        from planners.exact import solve_exact
+
+        sol = solve_exact(model, horizon=args.horizon)
+        out = {"planner": "exact", "model": model.name, "value": sol.value,
+               "first_action": model.action_labels[sol.first_action], "q": _q_dict(model, sol.q),
+               "belief_nodes": sol.n_nodes}
+    elif args.planner == "vi":
+        out = _solve_vi(system, model, args)
+    else:
+        from planners.pomcp import POMCP
+
+        sims = args.sims if (args.sims is not None or args.seconds is not None) else 10_000
+        planner = POMCP(model, sims=sims, seconds=args.seconds, seed=args.seed, c=args.c,
+                        depth=args.depth)
+        action = planner.search()
+        stats = planner.root_stats()
+        out = {"planner": "pomcp", "model": model.name, "first_action": model.action_labels[action],
+               "value": float(stats["q"][action]), "q": _q_dict(model, stats["q"]),
+               "visits": {lab: int(n) for lab, n in zip(model.action_labels, stats["visits"],
+                                                        strict=True)},
+               "sims": int(stats["sims"]), "seed": args.seed}
+    out["seconds"] = round(time.perf_counter() - start, 6)
+    if args.json:
+        print(json.dumps(out))
+    else:
+        print(f"{out['model']} ({out['planner']}): value {out['value']:.6g}, "
+              f"first action {out['first_action']}")
+        for lab, q in out["q"].items():
+            extra = f"  visits {out['visits'][lab]}" if "visits" in out else ""
+            print(f"  Q({lab}) = {'untried' if q is None else f'{q:.6g}'}{extra}")
+        if "value_in_momdp" in out:
+            print(f"  this MDP policy's expected return in the MOMDP: {out['value_in_momdp']:.6g}")
+    return 0
+
+
+def _solve_vi(system, model, args) -> dict:
+    from planners.exact import evaluate_policy
+    from planners.value_iteration import value_iteration
+
+    if args.mdp == "merged":
+        mdp = system.merged().to_mdp()
+        res = value_iteration(mdp, horizon=args.horizon)
+        q = res.Q[0][:, mdp.x0] if res.horizon is not None else res.Q[:, mdp.x0]
+        out = {"planner": "vi", "mdp": "merged", "model": mdp.name, "value": float(q.max()),
+               "first_action": mdp.action_labels[int(np.argmax(q))], "q": _q_dict(mdp, q),
+               "iterations": res.iterations}
+        if mdp.n_obs == model.n_obs:  # same observable states: score the policy in the MOMDP
+            try:
+                out["value_in_momdp"] = evaluate_policy(
+                    model, lambda x, b, t: res.action(x, t), horizon=args.horizon)
+            except ParameterError:
+                pass
+        return out
+    # observed: Def 7, every profile visible; the value at b0 is the oracle's expectation
+    per_profile = {}
+    total = 0.0
+    for h, p in enumerate(model.b0):
+        if p == 0:
+            continue
+        obs = model.with_initial_hidden(h).fully_observable()
+        res = value_iteration(obs, horizon=args.horizon)
+        q = res.Q[0][:, obs.x0] if res.horizon is not None else res.Q[:, obs.x0]
+        per_profile[model.hidden_labels[h]] = {
+            "prior": float(p), "value": float(q.max()),
+            "first_action": model.action_labels[int(np.argmax(q))], "q": _q_dict(model, q)}
+        total += p * float(q.max())
+    best = max(per_profile.values(), key=lambda d: d["prior"])
+    return {"planner": "vi", "mdp": "observed", "model": f"{model.name}[observed]",
+            "value": total, "first_action": best["first_action"], "q": best["q"],
+            "per_profile": per_profile}

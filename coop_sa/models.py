@@ -1,0 +1,49 @@
+"""Resolve the MODEL argument of the CLI: a built-in model generator or a spec file."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from coop_sa.errors import ParameterError, SpecError
+from coop_sa.sa_system import SASystem
+
+BUILTIN_MODELS = ("simple",)
+
+
+def parse_params(pairs: list[str] | None) -> dict[str, float | int]:
+    """``["robot=0.7", "k=3"]`` -> {"robot": 0.7, "k": 3}."""
+    out: dict[str, float | int] = {}
+    for pair in pairs or []:
+        name, sep, value = pair.partition("=")
+        if not sep or not name:
+            raise ParameterError(f"--param expects NAME=VALUE, got {pair!r}")
+        try:
+            out[name] = int(value) if value.strip().lstrip("-").isdigit() else float(value)
+        except ValueError:
+            raise ParameterError(f"--param {name}: {value!r} is not a number") from None
+    return out
+
+
+def load_model(name: str, k: int | None = None, params: list[str] | None = None) -> SASystem:
+    """``simple`` (with k and parameter overrides) or the path of a TOML spec."""
+    if name == "simple":
+        from games import simple_tasks
+
+        overrides = parse_params(params)
+        if k is not None:
+            overrides["k"] = k
+        known = set(simple_tasks.SimpleTaskParams.__dataclass_fields__)
+        unknown = sorted(set(overrides) - known)
+        if unknown:
+            raise ParameterError(f"unknown parameter(s) {unknown} of model 'simple'; "
+                                 f"parameters: {sorted(known)}")
+        return simple_tasks.build(**overrides)
+    if params:
+        raise ParameterError("--param applies to built-in models only; edit the spec file")
+    path = Path(name)
+    if not path.exists():
+        raise SpecError(f"no model {name!r}: not a built-in ({', '.join(BUILTIN_MODELS)}) "
+                        "and no such file")
+    from coop_sa.spec import load_spec
+
+    return load_spec(path)

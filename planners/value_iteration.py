@@ -1,0 +1,76 @@
+"""Value iteration for SA-MDPs (fully observable tabular models, n_hidden == 1).
+
+With a finite horizon T it is backward induction and the policy is time-indexed
+(``V[t, x]`` is the value with t steps taken, ``V[T] = 0``); otherwise it iterates the Bellman
+backup to a fixed point, with terminal states worth 0 (an undiscounted model must have every
+policy reach a terminal state; ``max_iter`` stops it otherwise). A model with hidden states is
+refused: use ``model.fully_observable()`` (what an oracle plans on) or compose the SA-MDP.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from coop_sa.errors import ParameterError
+from coop_sa.momdp import TabularMOMDP
+
+
+@dataclass
+class VIResult:
+    V: np.ndarray        # (X,) or (T+1, X)
+    Q: np.ndarray        # (A, X) or (T, A, X)
+    policy: np.ndarray   # (X,) or (T, X); -1 at terminal states
+    iterations: int
+    horizon: int | None
+
+    def action(self, x: int, t: int = 0) -> int:
+        return int(self.policy[t, x] if self.horizon is not None else self.policy[x])
+
+
+def _backup(model: TabularMOMDP, V: np.ndarray, key_of_entry: np.ndarray) -> np.ndarray:
+    vals = model.prob * (model.reward + model.discount * V[model.next_x])
+    K = model.n_actions * model.n_obs
+    return np.bincount(key_of_entry, weights=vals, minlength=K).reshape(model.n_actions,
+                                                                         model.n_obs)
+
+
+def _greedy(Q: np.ndarray, terminal: np.ndarray) -> np.ndarray:
+    pol = np.argmax(Q, axis=0)
+    pol[terminal] = -1
+    return pol
+
+
+def value_iteration(model: TabularMOMDP, horizon: int | None = None, tol: float = 1e-9,
+                    max_iter: int = 100_000) -> VIResult:
+    if model.n_hidden != 1:
+        raise ParameterError(f"{model.name}: value iteration needs a fully observable model "
+                             f"(it has {model.n_hidden} hidden states); use fully_observable()")
+    if tol <= 0:
+        raise ParameterError(f"tol must be > 0, got {tol}")
+    hz = horizon if horizon is not None else model.horizon
+    key_of_entry = np.repeat(np.arange(model.n_actions * model.n_obs), np.diff(model.ptr))
+    term = model.terminal
+    if hz is not None:
+        if hz < 1:
+            raise ParameterError(f"horizon must be >= 1, got {hz}")
+        V = np.zeros((hz + 1, model.n_obs))
+        Q = np.zeros((hz, model.n_actions, model.n_obs))
+        for t in range(hz - 1, -1, -1):
+            Q[t] = _backup(model, V[t + 1], key_of_entry)
+            Q[t][:, term] = 0.0
+            V[t] = Q[t].max(axis=0)
+        policy = np.stack([_greedy(Q[t], term) for t in range(hz)])
+        return VIResult(V=V, Q=Q, policy=policy, iterations=hz, horizon=hz)
+    V = np.zeros(model.n_obs)
+    for it in range(1, max_iter + 1):
+        Q = _backup(model, V, key_of_entry)
+        Q[:, term] = 0.0
+        V_new = Q.max(axis=0)
+        delta = float(np.max(np.abs(V_new - V))) if V.size else 0.0
+        V = V_new
+        if delta < tol:
+            return VIResult(V=V, Q=Q, policy=_greedy(Q, term), iterations=it, horizon=None)
+    raise ParameterError(f"{model.name}: value iteration did not converge in {max_iter} "
+                         "iterations (is there a policy that never terminates with discount 1?)")
