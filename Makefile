@@ -4,7 +4,7 @@ VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 
-.PHONY: install test lint reproduce quick clean
+.PHONY: install test lint reproduce clean
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -23,7 +23,7 @@ test: install
 lint: install
 	$(BIN)/ruff check .
 
-quick: install
+reproduce: install
 	$(BIN)/coop-sa solve simple --k 2 --planner exact
 	$(BIN)/coop-sa policy simple --k 2
 

@@ -28,12 +28,13 @@ def check_stochastic(matrix: np.ndarray, where: str, row_names: Sequence[str] | 
             raise SpecError(f"{where}, row {name!r}: probabilities must be finite numbers")
         if np.any(row < 0):
             j = int(np.argmin(row))
-            raise SpecError(f"{where}, row {name!r}: negative probability {row[j]} at column {j}")
+            raise SpecError(f"{where}, row {name!r}: negative probability {float(row[j])} "
+                            f"at column {j}")
         total = row.sum()
         if allow_empty_rows is not None and allow_empty_rows[i] and total == 0:
             continue
         if abs(total - 1.0) > ROW_TOLERANCE:
-            raise SpecError(f"{where}, row {name!r}: probabilities sum to {total!r}, not 1")
+            raise SpecError(f"{where}, row {name!r}: probabilities sum to {float(total)!r}, not 1")
 
 
 @dataclass(frozen=True)

@@ -100,7 +100,8 @@ class TabularMOMDP:
             x, h = divmod(rest, H)
             raise SpecError(
                 f"{self.name}: transitions from ({self.obs_labels[x]!r}, "
-                f"{self.hidden_labels[h]!r}) under {self.action_labels[a]!r} sum to {sums[k]!r}")
+                f"{self.hidden_labels[h]!r}) under {self.action_labels[a]!r} sum to "
+                f"{float(sums[k])!r}")
 
     # explicit interface ------------------------------------------------------------------
     def dense_transition(self) -> np.ndarray:
@@ -146,7 +147,7 @@ class TabularMOMDP:
     # views -------------------------------------------------------------------------------
     def fully_observable(self) -> TabularMOMDP:
         """The underlying MDP over (x, h), with nothing hidden (what an oracle plans on)."""
-        X, H, A = self.n_obs, self.n_hidden, self.n_actions
+        _X, H, _A = self.n_obs, self.n_hidden, self.n_actions
         labels = tuple(f"{xl}|{hl}" if H > 1 else xl
                        for xl in self.obs_labels for hl in self.hidden_labels)
         # (a, x, h) keys already run over a, then x*H + h: the same order as the new states.

@@ -13,8 +13,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from coop_sa.markov import check_stochastic
 from coop_sa.errors import SpecError
+from coop_sa.markov import check_stochastic
 
 
 @dataclass

@@ -63,7 +63,8 @@ def resolve(group: str, name: str) -> Any:
             try:
                 return ep.load()
             except Exception as exc:  # a broken third-party package
-                raise PluginError(f"entry point {name!r} of coop_sa.{group} failed: {exc}") from None
+                raise PluginError(
+                    f"entry point {name!r} of coop_sa.{group} failed: {exc}") from None
     if ":" in name:
         return _load_path(name)
     known = ", ".join(names(group)) or "none"

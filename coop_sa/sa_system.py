@@ -95,7 +95,7 @@ class SASystem:
         hid_combos = list(itertools.product(*[range(n) for n in hid_sizes]))
         vis_index = {c: k for k, c in enumerate(vis_combos)}
         hid_index = {c: k for k, c in enumerate(hid_combos)}
-        X, H, A = n_env * len(vis_combos), len(hid_combos), len(ops)
+        _X, _H, A = n_env * len(vis_combos), len(hid_combos), len(ops)
 
         def profiles_of(vc, hc):
             prof = [0] * len(ops)

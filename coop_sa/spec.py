@@ -59,7 +59,7 @@ def _row(row: Any, names: list[str], where: str, check_sum: bool = True) -> np.n
             raise SpecError(f"{where} -> {name!r}: negative probability {p}")
         vec[index[name]] = p
     if check_sum and abs(vec.sum() - 1) > ROW_TOLERANCE:
-        raise SpecError(f"{where}: probabilities sum to {vec.sum()!r}, not 1")
+        raise SpecError(f"{where}: probabilities sum to {float(vec.sum())!r}, not 1")
     return vec
 
 
@@ -97,7 +97,7 @@ def _operator(name: str, tab: dict, states: list[str], terminal: np.ndarray) -> 
     else:
         initial = _row(init, profiles, f"{where}, initial belief", check_sum=False)
         if abs(initial.sum() - 1) > ROW_TOLERANCE:
-            raise SpecError(f"{where}: initial belief sums to {initial.sum()!r}, not 1")
+            raise SpecError(f"{where}: initial belief sums to {float(initial.sum())!r}, not 1")
     perf_tab = _table(tab.get("performance", {}), f"{where}, performance")
     for prof in perf_tab:
         if prof not in profiles:
@@ -269,7 +269,8 @@ def dumps_spec(system: SASystem, header: str | None = None) -> str:
         if np.count_nonzero(op.initial) == 1 and not op.hidden:
             out.append(f"initial = {_v(profs[int(np.argmax(op.initial))])}")
         else:
-            out.append(f"initial = {_v({p: float(v) for p, v in zip(profs, op.initial, strict=True)})}")
+            dist = {p: float(v) for p, v in zip(profs, op.initial, strict=True)}
+            out.append(f"initial = {_v(dist)}")
         for j, prof in enumerate(profs):
             out += ["", f"[{base}.performance.{_k(prof)}]"]
             for s in range(len(st)):

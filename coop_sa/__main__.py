@@ -1,0 +1,5 @@
+import sys
+
+from coop_sa.cli import main
+
+sys.exit(main())
