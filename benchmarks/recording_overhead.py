@@ -1,0 +1,98 @@
+"""Recording overhead: wall time of an episode played with and without the MCAP recorder.
+
+Target (issue 6): recording costs under 10% of an episode's wall time. For each game the
+same seeds are played alternately plain and recorded (to a temporary folder), so both see
+the same episodes and the same machine load. Prints one JSON line per game::
+
+    .venv/bin/python benchmarks/recording_overhead.py --episodes 200 --ab-games 10
+
+``model`` (the simple 2-task example sampled by the model game) is nearly free to step, so
+there the recorder's fixed cost per file (open, header, summary, footer, rename: ~1 ms)
+dominates; ``uav`` and ``angry-birds`` are the games people record. ``--per run`` measures
+the one-file-per-run mode, which has no per-file cost.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import tempfile
+import time
+
+import numpy as np
+
+from coop_sa.arbiters import RandomArbiter
+from coop_sa.episode import run_episode
+from coop_sa.recording import EpisodeRecorder
+
+TARGET = 0.10
+
+
+def model_case():
+    from games.model_game import ModelGame, ModelOperator
+    game = ModelGame()
+    return "model", game, lambda: {a: ModelOperator() for a in game.operator_agents}
+
+
+def uav_case():
+    from games.uav import env
+    from operators.uav import UAVAuto, UAVHuman
+    return "uav", env(), lambda: {"human_0": UAVHuman(), "auto_0": UAVAuto()}
+
+
+def angry_birds_case():
+    from games.angry_birds.env import raw_env
+    from operators.angry_birds import KnownPlayer, RandomPlayer
+    return "angry-birds", raw_env(), lambda: {"known_0": KnownPlayer(),
+                                              "unknown_0": RandomPlayer()}
+
+
+def measure(name, game, operators, episodes: int, seed: int, per: str) -> dict:
+    plain, recorded, steps, sizes = [], [], 0, []
+    with tempfile.TemporaryDirectory() as tmp:
+        rec = EpisodeRecorder(tmp, game=name, run="bench", per=per)
+        run_episode(game, RandomArbiter(), operators(), seed=seed)  # warm-up (imports, JIT)
+        rec.run_episode(game, RandomArbiter(), operators(), seed=seed)
+        for i in range(episodes):
+            s = seed + 1 + i
+            t = time.perf_counter()
+            r = run_episode(game, RandomArbiter(), operators(), seed=s)
+            plain.append(time.perf_counter() - t)
+            t = time.perf_counter()
+            rec.run_episode(game, RandomArbiter(), operators(), seed=s)
+            recorded.append(time.perf_counter() - t)
+            steps += len(r.steps)
+            if per == "episode":
+                sizes.append(rec.last_path.stat().st_size)
+        rec.close()
+        if per == "run":
+            sizes.append(rec.last_path.stat().st_size / (episodes + 1))
+    p, q = np.array(plain), np.array(recorded)
+    overhead = float(q.sum() / p.sum() - 1)
+    return {"benchmark": "recording_overhead", "game": name, "per": per, "episodes": episodes,
+            "steps_per_episode": steps / episodes, "plain_ms": 1e3 * float(p.mean()),
+            "recorded_ms": 1e3 * float(q.mean()),
+            "cost_ms_per_episode": 1e3 * float(q.mean() - p.mean()),
+            "overhead_fraction": overhead, "file_bytes": float(np.mean(sizes)),
+            "target_fraction": TARGET, "meets_target": overhead < TARGET,
+            "note": "timed under load on a shared 2-core machine"}
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--episodes", type=int, default=200, help="episodes of model and uav")
+    ap.add_argument("--ab-games", type=int, default=10, help="Angry Birds games")
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--games", nargs="+", default=["model", "uav", "angry-birds"])
+    ap.add_argument("--per", nargs="+", default=["episode", "run"], choices=["episode", "run"],
+                    help="recorder file modes to measure")
+    args = ap.parse_args()
+    cases = {"model": model_case, "uav": uav_case, "angry-birds": angry_birds_case}
+    for name in args.games:
+        n = args.ab_games if name == "angry-birds" else args.episodes
+        for per in args.per:
+            print(json.dumps(measure(*cases[name](), n, args.seed, per)), flush=True)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,189 @@
+"""``coop-sa replay``: summarise recordings, estimate profile chains from them, or check
+that they replay exactly."""
+
+from __future__ import annotations
+
+import json
+import math
+import sys
+from collections import Counter, defaultdict
+from pathlib import Path
+
+from coop_sa.errors import CoopSAError
+from coop_sa.estimation import (
+    DEFAULT_LEVEL,
+    DEFAULT_PRIOR,
+    INTERVAL_METHOD,
+    SUPPORTS,
+    count_transitions,
+    estimate,
+)
+from coop_sa.log_reader import EpisodeLog, log_files, read_logs, replay_episode
+from coop_sa.recording import operator_of
+
+
+def register(sub) -> None:
+    p = sub.add_parser(
+        "replay", help="summarise logs, or estimate profile MCs from them",
+        description="Read coop-sa MCAP recordings (files, folders searched recursively, glob "
+                    "patterns) and print a summary (--summary, the default), write the "
+                    "estimated profile Markov chains as a model spec (--estimate OUT.toml, "
+                    "with counts and intervals in OUT.estimate.json), or re-play every "
+                    "episode in its game and check it matches (--verify).")
+    p.add_argument("logs", nargs="+", metavar="LOGS")
+    p.add_argument("--summary", action="store_true",
+                   help="print episodes, steps, players and mean return (default action)")
+    p.add_argument("--estimate", metavar="OUT.toml", default=None,
+                   help="write the estimated chains as a TOML model spec")
+    p.add_argument("--prior", type=float, default=DEFAULT_PRIOR,
+                   help=f"symmetric Dirichlet prior per row entry (default {DEFAULT_PRIOR})")
+    p.add_argument("--support", choices=SUPPORTS, default="observed",
+                   help="row support of the prior: successors observed from that state "
+                        "under any operator ('observed', default) or every state ('all')")
+    p.add_argument("--level", type=float, default=DEFAULT_LEVEL,
+                   help=f"interval level (default {DEFAULT_LEVEL})")
+    p.add_argument("--template", metavar="SPEC", default=None,
+                   help="a model spec whose states, rewards and dynamics are kept; only its "
+                        "performance rows with data are replaced by estimates")
+    p.add_argument("--hidden", action="append", metavar="OPERATOR", default=None,
+                   help="operator to mark hidden in the estimated spec (repeatable; default: "
+                        "every operator seen in more than one profile)")
+    p.add_argument("--include-incomplete", action="store_true",
+                   help="also count episodes with no /episode_end (salvaged from a killed run)")
+    p.add_argument("--skip-bad", action="store_true",
+                   help="skip damaged files (one line each on stderr) instead of stopping")
+    p.add_argument("--verify", action="store_true",
+                   help="re-play every episode from its seed and actions in its recorded game "
+                        "and report any difference")
+    p.add_argument("--json", action="store_true", help="print the summary as JSON")
+    p.set_defaults(func=run)
+
+
+def _mean_se(values: list[float]) -> tuple[float, float]:
+    n = len(values)
+    mean = sum(values) / n
+    if n < 2:
+        return mean, float("nan")
+    var = sum((v - mean) ** 2 for v in values) / (n - 1)
+    return mean, math.sqrt(var / n)
+
+
+def summary(episodes: list[EpisodeLog], files: int) -> dict:
+    """Episodes, steps, players and mean return, overall and per arbiter."""
+    complete = [ep for ep in episodes if ep.complete]
+    players: dict[str, dict] = defaultdict(lambda: {"episodes": 0, "steps": 0})
+    for ep in episodes:
+        seen = set()
+        for op, prof in (ep.header.get("profiles") or {}).items():
+            seen.add(f"{op}({prof})" if prof is not None else op)
+        for key in seen:
+            players[key]["episodes"] += 1
+        for step in ep.operator_steps:
+            prof = ep.profile_before(step)
+            op = operator_of(step["agent"])
+            players[f"{op}({prof})" if prof is not None else op]["steps"] += 1
+    by_arbiter: dict[str, list[float]] = defaultdict(list)
+    for ep in complete:
+        by_arbiter[str(ep.header.get("arbiter"))].append(ep.total_reward)
+    out = {"files": files, "episodes": len(episodes), "complete": len(complete),
+           "steps": sum(len(ep.steps) for ep in episodes),
+           "rounds": sum(len(ep.operator_steps) for ep in episodes),
+           "games": dict(Counter(str(ep.header.get("game")) for ep in episodes)),
+           "players": dict(players), "arbiters": {}}
+    if complete:
+        mean, se = _mean_se([ep.total_reward for ep in complete])
+        out["mean_return"], out["se_return"] = mean, se
+    for name, values in by_arbiter.items():
+        mean, se = _mean_se(values)
+        out["arbiters"][name] = {"episodes": len(values), "mean_return": mean, "se": se}
+    return out
+
+
+def _print_summary(s: dict) -> None:
+    print(f"files {s['files']}, episodes {s['episodes']} ({s['complete']} complete), "
+          f"steps {s['steps']} ({s['rounds']} operator steps), games "
+          + ", ".join(f"{g} x{n}" for g, n in s["games"].items()))
+    if "mean_return" in s:
+        print(f"mean return {s['mean_return']:.4g} ± {s['se_return']:.2g} (SE) over "
+              f"{s['complete']} complete episodes")
+    print("players (operator(profile): episodes, steps):")
+    for name, v in sorted(s["players"].items()):
+        print(f"  {name}: {v['episodes']} episodes, {v['steps']} steps")
+    print("arbiters (episodes, mean return ± SE):")
+    for name, v in sorted(s["arbiters"].items()):
+        print(f"  {name}: {v['episodes']} episodes, {v['mean_return']:.4g} ± {v['se']:.2g}")
+
+
+def _verify(episodes: list[EpisodeLog]) -> int:
+    from coop_sa import registry
+    bad = 0
+    envs: dict = {}
+    for ep in episodes:
+        game = ep.header.get("game")
+        args = ep.header.get("game_args") or {}
+        key = (game, json.dumps(args, sort_keys=True))
+        if key not in envs:
+            envs[key] = registry.resolve("games", str(game))(**args)
+        problems = replay_episode(envs[key], ep)
+        if problems:
+            bad += 1
+            print(f"MISMATCH {ep.path} (seed {ep.header['seed']}): {problems[0]}"
+                  + (f" (+{len(problems) - 1} more)" if len(problems) > 1 else ""))
+    print(f"verified {len(episodes)} episode(s): {len(episodes) - bad} replay exactly, "
+          f"{bad} differ")
+    return 1 if bad else 0
+
+
+def run(args) -> int:
+    errors: list[str] = []
+    unfinished: list[Path] = []
+    files = log_files(args.logs, unfinished)
+    if unfinished:
+        print(f"coop-sa: note: {len(unfinished)} unfinished .part file(s) not read (a killed "
+              f"run); `coop-sa logs recover FILE` salvages them, e.g. {unfinished[0]}",
+              file=sys.stderr)
+    episodes = read_logs(files, skip_bad=args.skip_bad, errors=errors)
+    for line in errors:
+        print(f"coop-sa: skipped {line}", file=sys.stderr)
+    if not episodes:
+        raise CoopSAError("no readable episode in the logs given")
+    status = 0
+    if args.summary or not (args.estimate or args.verify):
+        s = summary(episodes, len(files))
+        if args.json:
+            print(json.dumps(s, indent=1))
+        else:
+            _print_summary(s)
+    if args.estimate:
+        _write_estimate(args, episodes)
+    if args.verify:
+        status = _verify(episodes)
+    return status
+
+
+def _write_estimate(args, episodes: list[EpisodeLog]) -> None:
+    from coop_sa.spec import dumps_spec, load_spec
+    counts = count_transitions(episodes, include_incomplete=args.include_incomplete)
+    est = estimate(counts, prior=args.prior, level=args.level, support=args.support)
+    template = load_spec(args.template) if args.template else None
+    out = Path(args.estimate)
+    side = out.with_suffix(".estimate.json")
+    system = est.to_system(template=template, hidden=args.hidden, name=out.stem)
+    system.meta["estimate"] = {**system.meta.get("estimate", {}), "table": side.name}
+    header = (f"Estimated by coop-sa replay from {est.episodes} episode(s), "
+              f"{est.transitions} operator transitions.\n"
+              f"Posterior mean under a symmetric Dirichlet({est.prior}) prior over each row's "
+              f"{est.support} support;\ncounts and {est.level:.0%} intervals ({INTERVAL_METHOD}) "
+              f"are in {side.name}.")
+    try:
+        out.parent.mkdir(parents=True, exist_ok=True)
+        out.write_text(dumps_spec(system, header=header), encoding="utf-8")
+        side.write_text(json.dumps(est.to_json(), indent=1) + "\n", encoding="utf-8")
+    except OSError as exc:
+        raise CoopSAError(f"cannot write {out}: {exc.strerror}") from None
+    load_spec(out)  # what we wrote must read back
+    for note in est.notes:
+        print(f"note: {note}")
+    print(f"wrote {out} and {side}: {len(est.chains)} (operator, profile) chain(s) over "
+          f"{len(est.states)} states from {est.episodes} episodes "
+          f"({est.skipped_incomplete} incomplete skipped)")

@@ -1,0 +1,394 @@
+"""Read coop-sa MCAP recordings back, check them, salvage footerless files, replay episodes.
+
+Why a module of its own: the recorder must stay small and fast; reading has to cope with
+every way a file can be damaged (killed writer, truncated copy, flipped bytes) and turn each
+into one ``LogError`` line, never a traceback.
+"""
+
+from __future__ import annotations
+
+import glob
+import io
+import json
+import os
+import struct
+import zlib
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from mcap.reader import NonSeekingReader
+from mcap.records import Channel, Chunk, Footer, Message, Schema
+from mcap.stream_reader import StreamReader, breakup_chunk
+from mcap.writer import CompressionType, Writer
+
+from coop_sa.episode import ARBITER
+from coop_sa.recording import FORMAT, PROFILE, LogError, operator_of
+
+TOPICS = ("/episode", "/step", "/belief", "/episode_end")
+
+
+@dataclass
+class EpisodeLog:
+    """One recorded episode: its ``/episode`` header, steps, beliefs and ``/episode_end``."""
+
+    path: str
+    header: dict
+    steps: list[dict] = field(default_factory=list)
+    beliefs: list[dict] = field(default_factory=list)
+    end: dict | None = None
+
+    @property
+    def complete(self) -> bool:
+        return self.end is not None and bool(self.end.get("complete", False))
+
+    @property
+    def total_reward(self) -> float:
+        if self.end is not None:
+            return float(self.end["total_reward"])
+        return float(sum(s["reward"] for s in self.steps))
+
+    @property
+    def operator_steps(self) -> list[dict]:
+        return [s for s in self.steps if s["agent"] != ARBITER]
+
+    def profile_before(self, step: dict) -> Any:
+        """The acting operator's true profile when it acted (per-step if the game logs it)."""
+        op = operator_of(step["agent"])
+        before = step.get("profiles_before")
+        if before and op in before:
+            return before[op]
+        return self.header.get("profiles", {}).get(op)
+
+
+# reading ---------------------------------------------------------------------------------
+MAGIC = b"\x89MCAP0\r\n"
+
+
+def _check_magic(path: str) -> None:
+    """Fail with one clear line unless ``path`` starts like an MCAP file."""
+    try:
+        with open(path, "rb") as f:
+            head = f.read(len(MAGIC))
+    except FileNotFoundError:
+        raise LogError(f"{path}: no such file") from None
+    except OSError as exc:
+        raise LogError(f"{path}: cannot read: {exc.strerror}") from None
+    if not head:
+        raise LogError(f"{path}: empty file (nothing reached the disk before the writer "
+                       "stopped)")
+    if len(head) < len(MAGIC) and MAGIC.startswith(head):
+        raise LogError(f"{path}: truncated inside the MCAP magic bytes")
+    if head != MAGIC:
+        raise LogError(f"{path}: not an MCAP file (it does not start with the MCAP magic)")
+
+
+def _describe(exc: BaseException) -> str:
+    text = str(exc).strip()
+    name = type(exc).__name__
+    if name == "EndOfFile" or isinstance(exc, EOFError | struct.error):
+        return "truncated: the file ends before its footer"
+    if name == "InvalidMagic":
+        return "not an MCAP file (bad magic bytes)"
+    if name == "RecordLengthLimitExceeded":
+        return "truncated or corrupt: a record claims to be longer than the whole file"
+    if name == "CRCValidationError":
+        return f"corrupt: {text}"
+    return f"corrupt or unreadable ({name}: {text})" if text else f"corrupt ({name})"
+
+
+_FOOTER_SIZE = 1 + 8 + 8 + 8 + 4
+
+
+def _check_summary_crc(data: bytes, path: str) -> None:
+    """The footer's CRC over the summary section (mcap's reader does not check it)."""
+    footer = len(data) - len(MAGIC) - _FOOTER_SIZE
+    summary_start, _, crc = struct.unpack_from("<QQI", data, footer + 9)
+    if crc == 0:
+        return
+    start = summary_start if summary_start else footer
+    if not 0 < start <= footer:
+        raise LogError(f"{path}: corrupt: the footer points outside the file")
+    actual = zlib.crc32(data[start:len(data) - len(MAGIC) - 4])
+    if actual != crc:
+        raise LogError(f"{path}: corrupt: crc validation failed in the summary section, "
+                       f"expected: {crc}, calculated: {actual}")
+
+
+def _episodes_from(messages: Iterable[tuple[str, dict]], path: str) -> list[EpisodeLog]:
+    episodes: list[EpisodeLog] = []
+    current: EpisodeLog | None = None
+    for topic, msg in messages:
+        if topic == "/episode":
+            current = EpisodeLog(path=path, header=msg)
+            episodes.append(current)
+        elif current is None:
+            raise LogError(f"{path}: {topic} message before any /episode message")
+        elif topic == "/step":
+            current.steps.append(msg)
+        elif topic == "/belief":
+            current.beliefs.append(msg)
+        elif topic == "/episode_end":
+            current.end = msg
+    return episodes
+
+
+def _decode(channel: Channel, message: Message, path: str) -> dict:
+    if channel.message_encoding != "json":
+        raise LogError(f"{path}: channel {channel.topic} is {channel.message_encoding!r}, "
+                       "not a coop-sa JSON channel")
+    try:
+        return json.loads(message.data)
+    except (UnicodeDecodeError, json.JSONDecodeError) as exc:
+        raise LogError(f"{path}: corrupt JSON message on {channel.topic}: {exc}") from None
+
+
+def read_log(path: str | Path) -> list[EpisodeLog]:
+    """Every episode in one MCAP file, with chunk and data-section CRCs checked.
+
+    A file that ends before its footer, fails a CRC or is not a coop-sa recording raises
+    ``LogError`` naming the file and what is wrong.
+    """
+    path = str(path)
+    _check_magic(path)
+    messages: list[tuple[str, dict]] = []
+    try:
+        with open(path, "rb") as f:
+            data = f.read()
+        # No record can be longer than the file: a damaged length fails fast.
+        reader = NonSeekingReader(io.BytesIO(data), validate_crcs=True,
+                                  record_size_limit=len(data))
+        for _, channel, message in reader.iter_messages(log_time_order=False):
+            if channel.topic in TOPICS:
+                messages.append((channel.topic, _decode(channel, message, path)))
+        _check_summary_crc(data, path)
+    except LogError:
+        raise
+    except FileNotFoundError:
+        raise LogError(f"{path}: no such file") from None
+    except OSError as exc:
+        raise LogError(f"{path}: cannot read: {exc.strerror}") from None
+    except Exception as exc:  # any damage the mcap reader trips over
+        hint = f" (try: coop-sa logs recover {path})" if "truncated" in _describe(exc) else ""
+        raise LogError(f"{path}: {_describe(exc)}{hint}") from None
+    episodes = _episodes_from(messages, path)
+    if not episodes:
+        raise LogError(f"{path}: no coop-sa episode in this file")
+    for ep in episodes:
+        if ep.header.get("format") != FORMAT:
+            raise LogError(f"{path}: unknown recording format {ep.header.get('format')!r} "
+                           f"(this coop-sa reads {FORMAT!r})")
+    return episodes
+
+
+def log_files(paths: Sequence[str | Path], unfinished: list[Path] | None = None) -> list[Path]:
+    """The ``*.mcap`` files named by ``paths``: files, folders (searched recursively) and
+    glob patterns. Temporary ``.part`` files in folders (episodes or runs a killed process
+    left) are not read; they are added to ``unfinished`` if given."""
+    found: list[Path] = []
+    for raw in paths:
+        raw = str(raw)
+        matches = sorted(glob.glob(raw, recursive=True)) if glob.has_magic(raw) else [raw]
+        if not matches:
+            raise LogError(f"{raw}: no file matches this pattern")
+        for m in matches:
+            p = Path(m)
+            if p.is_dir():
+                found.extend(sorted(q for q in p.rglob("*.mcap") if not q.name.startswith(".")))
+                if unfinished is not None:
+                    unfinished.extend(sorted(p.rglob(".*.part")))
+            elif p.exists():
+                found.append(p)
+            else:
+                raise LogError(f"{raw}: no such file or folder")
+    unique = list(dict.fromkeys(found))
+    if not unique:
+        raise LogError(f"no .mcap files in {', '.join(map(str, paths))}")
+    return unique
+
+
+def read_logs(paths: Sequence[str | Path], skip_bad: bool = False,
+              errors: list[str] | None = None) -> list[EpisodeLog]:
+    """Episodes of every file ``paths`` names; with ``skip_bad`` a damaged file is noted in
+    ``errors`` and skipped instead of raising."""
+    episodes: list[EpisodeLog] = []
+    for p in log_files(paths):
+        try:
+            episodes.extend(read_log(p))
+        except LogError as exc:
+            if not skip_bad:
+                raise
+            if errors is not None:
+                errors.append(str(exc))
+    return episodes
+
+
+# recovery --------------------------------------------------------------------------------
+@dataclass
+class Salvage:
+    """What a pass over a damaged file found."""
+
+    schemas: dict[int, Schema] = field(default_factory=dict)
+    channels: dict[int, Channel] = field(default_factory=dict)
+    messages: list[Message] = field(default_factory=list)
+    chunks: int = 0
+    bad_chunks: int = 0
+    had_footer: bool = False
+    stopped: str | None = None   # why reading stopped before a footer
+
+
+def salvage(path: str | Path) -> Salvage:
+    """Read ``path`` record by record, keeping every chunk that decompresses and passes its
+    CRC, up to the first record that is cut off or unreadable."""
+    out = Salvage()
+    path = str(path)
+    _check_magic(path)
+
+    def take(records: Iterable[Any]) -> None:
+        for rec in records:
+            if isinstance(rec, Schema):
+                out.schemas[rec.id] = rec
+            elif isinstance(rec, Channel):
+                out.channels[rec.id] = rec
+            elif isinstance(rec, Message):
+                out.messages.append(rec)
+
+    try:
+        f = open(path, "rb")  # noqa: SIM115 - closed below
+    except OSError as exc:
+        raise LogError(f"{path}: cannot read: {exc.strerror}") from None
+    with f:
+        try:
+            records = StreamReader(f, emit_chunks=True, validate_crcs=False,
+                                   record_size_limit=os.path.getsize(path)).records
+            for rec in records:
+                if isinstance(rec, Chunk):
+                    try:
+                        inner = breakup_chunk(rec, validate_crc=True)
+                    except Exception:  # a damaged chunk: skip it, keep reading
+                        out.bad_chunks += 1
+                        continue
+                    out.chunks += 1
+                    take(inner)
+                elif isinstance(rec, Footer):
+                    out.had_footer = True
+                else:
+                    take([rec])
+        except Exception as exc:
+            out.stopped = _describe(exc)
+    return out
+
+
+@dataclass
+class RecoverReport:
+    source: str
+    output: str
+    messages: int
+    chunks: int
+    bad_chunks: int
+    episodes: int
+    complete_episodes: int
+    had_footer: bool
+
+    def line(self) -> str:
+        lost = f", {self.bad_chunks} damaged chunk(s) dropped" if self.bad_chunks else ""
+        return (f"{self.source}: recovered {self.messages} messages from {self.chunks} "
+                f"complete chunk(s){lost}; {self.complete_episodes} of {self.episodes} "
+                f"episode(s) complete -> {self.output}")
+
+
+def default_output(path: str | Path) -> Path:
+    """Where ``recover`` writes: a ``.name.mcap.part`` file becomes ``name.mcap``; any other
+    file is rewritten in place."""
+    p = Path(path)
+    if p.name.endswith(".part"):
+        name = p.name[: -len(".part")]
+        return p.with_name(name[1:] if name.startswith(".") else name)
+    return p
+
+
+def recover(path: str | Path, output: str | Path | None = None,
+            force: bool = False) -> RecoverReport:
+    """Rewrite a file without a footer into a valid MCAP file with every complete chunk."""
+    path = str(path)
+    found = salvage(path)
+    if found.had_footer and found.stopped is None and found.bad_chunks == 0 and not force:
+        raise LogError(f"{path}: already a complete MCAP file (use --force to rewrite it)")
+    if not found.messages:
+        why = [found.stopped] if found.stopped else []
+        if found.bad_chunks:
+            why.append(f"{found.bad_chunks} damaged chunk(s) failed their CRC")
+        reason = f" ({'; '.join(why)})" if why else ""
+        raise LogError(f"{path}: no complete chunk to recover{reason}")
+    dest = Path(output) if output is not None else default_output(path)
+    tmp = dest.with_name(f".{dest.name}.recover-{os.getpid()}")
+    try:
+        with open(tmp, "wb") as f:
+            writer = Writer(f, compression=CompressionType.ZSTD, enable_crcs=True,
+                            enable_data_crcs=True)
+            writer.start(profile=PROFILE, library=f"coop-sa/{FORMAT} (recovered)")
+            schema_ids = {sid: writer.register_schema(s.name, s.encoding, s.data)
+                          for sid, s in found.schemas.items()}
+            channel_ids = {}
+            for cid, ch in found.channels.items():
+                channel_ids[cid] = writer.register_channel(
+                    ch.topic, ch.message_encoding, schema_ids.get(ch.schema_id, 0),
+                    dict(ch.metadata))
+            kept = 0
+            for m in found.messages:
+                if m.channel_id in channel_ids:
+                    writer.add_message(channel_ids[m.channel_id], log_time=m.log_time,
+                                       data=m.data, publish_time=m.publish_time,
+                                       sequence=m.sequence)
+                    kept += 1
+            writer.finish()
+        os.replace(tmp, dest)
+    except OSError as exc:
+        tmp.unlink(missing_ok=True)
+        raise LogError(f"{dest}: cannot write: {exc.strerror}") from None
+    topics = {cid: ch.topic for cid, ch in found.channels.items()}
+    starts = sum(1 for m in found.messages if topics.get(m.channel_id) == "/episode")
+    ends = sum(1 for m in found.messages if topics.get(m.channel_id) == "/episode_end")
+    if dest != Path(path) and Path(path).name.endswith(".part"):
+        Path(path).unlink(missing_ok=True)
+    return RecoverReport(source=path, output=str(dest), messages=kept, chunks=found.chunks,
+                         bad_chunks=found.bad_chunks, episodes=starts,
+                         complete_episodes=ends, had_footer=found.had_footer)
+
+
+# replay ----------------------------------------------------------------------------------
+def replay_episode(env: Any, episode: EpisodeLog) -> list[str]:
+    """Re-play ``episode`` in ``env`` (built like the recorded game) from its seed, options and
+    recorded actions; return the mismatches between recorded and replayed abstract states
+    and rewards (empty: the replay is exact)."""
+    env.reset(seed=episode.header["seed"], options=episode.header.get("options"))
+    base = env.unwrapped
+    problems: list[str] = []
+    steps = iter(episode.steps)
+    for agent in env.agent_iter():
+        _, _, term, trunc, _ = env.last()
+        if term or trunc:
+            env.step(None)
+            continue
+        rec = next(steps, None)
+        if rec is None:
+            problems.append(f"the replay goes on after the {len(episode.steps)} recorded steps")
+            break
+        if rec["agent"] != agent:
+            problems.append(f"step {rec['index']}: recorded agent {rec['agent']}, "
+                            f"replay has {agent}")
+            break
+        before = base.abstract_state()
+        env.step(rec["action"])
+        after = base.abstract_state()
+        reward = float(env.rewards.get(ARBITER, 0.0))
+        if (before, after) != (rec["state_before"], rec["state_after"]):
+            problems.append(f"step {rec['index']}: recorded {rec['state_before']} -> "
+                            f"{rec['state_after']}, replay {before} -> {after}")
+        if reward != rec["reward"]:
+            problems.append(f"step {rec['index']}: recorded reward {rec['reward']}, "
+                            f"replay {reward}")
+    if next(steps, None) is not None:
+        problems.append("the replay ended before the recorded steps did")
+    return problems

@@ -1,0 +1,490 @@
+"""Record episodes of any coop-sa AEC game to MCAP: one file per episode, renamed when done.
+
+Why one file per episode (the default): a file is written under a hidden temporary name
+(``.epNNNNN-....mcap.part``) and renamed to its final ``*.mcap`` name only after the MCAP
+footer is written, so a killed process loses at most the episode in flight, every finished
+episode is a complete, CRC-checked MCAP file, and parallel workers never share a file. For
+many short episodes ``per="run"`` puts a process's episodes in one file instead, flushed at
+every episode boundary (the per-file cost, ~1 ms, then goes away); a killed run then needs
+``coop-sa logs recover`` to get its finished episodes back.
+
+Each file holds JSON messages (named JSON schemas, zstd chunks) on four channels:
+
+- ``/episode``     one message: game, game arguments, level, seed, reset options, agents,
+                   operators with their policy and true profile, the arbiter, the initial
+                   abstract state, the env's ``episode_info()`` at reset;
+- ``/step``        one per agent step: agent, action, abstract state before and after, the
+                   per-agent rewards, and the true profiles before and after if the game has
+                   ``current_profiles()``;
+- ``/belief``      the arbiter's ``belief`` at the start and after every operator step
+                   (only if the arbiter keeps one);
+- ``/episode_end`` one message: return, steps, rounds, choices, whether the game terminated
+                   or was truncated, ``episode_info()`` at the end.
+
+The seed, the reset options and every action are enough to replay an episode exactly
+(``coop_sa.log_reader.replay_episode``).
+"""
+
+from __future__ import annotations
+
+import argparse
+import atexit
+import json
+import os
+import re
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from datetime import UTC, datetime
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from mcap.writer import CompressionType, Writer
+
+from coop_sa.agents import Arbiter, OperatorPolicy
+from coop_sa.episode import ARBITER, EpisodeResult, Step, run_episode
+from coop_sa.errors import CoopSAError
+
+FORMAT = "coop-sa-episode/1"
+PROFILE = "coop-sa"
+DEFAULT_DIR = "logs"
+DEFAULT_CHUNK_SIZE = 1024 * 1024
+PER = ("episode", "run")
+
+_STR = {"type": "string"}
+_NUM = {"type": "number"}
+_INT = {"type": "integer"}
+_OBJ = {"type": "object"}
+_ANY: dict = {}
+
+# topic -> (schema name, JSON schema). Required fields are the ones the readers rely on.
+SCHEMAS: dict[str, tuple[str, dict]] = {
+    "/episode": ("coop_sa.Episode", {
+        "type": "object",
+        "properties": {
+            "format": _STR, "game": _STR, "game_args": _OBJ, "level": _ANY, "seed": _INT,
+            "options": _ANY, "episode": _INT, "run": _STR, "agents": {"type": "array"},
+            "operators": {"type": "array", "items": {"type": "object", "properties": {
+                "agent": _STR, "operator": _STR, "policy": _STR, "profile": _ANY}}},
+            "profiles": _OBJ, "arbiter": _STR, "initial_state": _ANY, "start_info": _OBJ,
+            "meta": _OBJ},
+        "required": ["format", "game", "seed", "agents", "operators", "profiles",
+                     "initial_state"]}),
+    "/step": ("coop_sa.Step", {
+        "type": "object",
+        "properties": {
+            "index": _INT, "round": _INT, "agent": _STR, "action": _ANY,
+            "state_before": _ANY, "state_after": _ANY, "rewards": _OBJ, "reward": _NUM,
+            "profiles_before": _OBJ, "profiles_after": _OBJ},
+        "required": ["index", "round", "agent", "action", "state_before", "state_after",
+                     "rewards", "reward"]}),
+    "/belief": ("coop_sa.Belief", {
+        "type": "object",
+        "properties": {"step": _INT, "state": _ANY,
+                       "belief": {"type": "object", "additionalProperties": _NUM}},
+        "required": ["step", "belief"]}),
+    "/episode_end": ("coop_sa.EpisodeEnd", {
+        "type": "object",
+        "properties": {"total_reward": _NUM, "steps": _INT, "rounds": _INT,
+                       "choices": {"type": "array", "items": _INT}, "info": _OBJ,
+                       "terminated": {"type": "boolean"}, "truncated": {"type": "boolean"},
+                       "complete": {"type": "boolean"}, "wall_time_s": _NUM},
+        "required": ["total_reward", "steps", "rounds", "complete"]}),
+}
+
+
+class LogError(CoopSAError):
+    """A log file is missing, truncated, corrupt or not a coop-sa recording."""
+
+
+def _json_default(obj: Any) -> Any:
+    if isinstance(obj, np.integer):
+        return int(obj)
+    if isinstance(obj, np.floating):
+        return float(obj)
+    if isinstance(obj, np.bool_):
+        return bool(obj)
+    if isinstance(obj, np.ndarray):
+        return obj.tolist()
+    if isinstance(obj, set | frozenset):
+        return sorted(obj, key=str)
+    return str(obj)
+
+
+_ENCODER = json.JSONEncoder(default=_json_default, separators=(",", ":"))
+
+
+def dumps(obj: Any) -> bytes:
+    """Compact JSON; numpy values become plain numbers and lists. (One shared encoder: making
+    one per call, as ``json.dumps`` with options does, costs more than the encoding.)"""
+    return _ENCODER.encode(obj).encode()
+
+
+_QUOTED: dict[str, str] = {}
+
+
+def _q(text: str) -> str:
+    """``text`` as a JSON string, cached: agent names and state labels repeat every step."""
+    out = _QUOTED.get(text)
+    if out is None:
+        if len(_QUOTED) > 100_000:
+            _QUOTED.clear()
+        out = _QUOTED[text] = json.dumps(text)
+    return out
+
+
+def _plain_number(v: Any) -> bool:
+    return (type(v) is float and v - v == 0) or type(v) is int
+
+
+def encode_step(msg: dict) -> bytes:
+    """The ``/step`` message as JSON, by hand when it holds only plain ints, floats and
+    strings (the common case, 3-4x faster than the json module), else by ``dumps``."""
+    action, before, after = msg["action"], msg["state_before"], msg["state_after"]
+    rewards = msg["rewards"]
+    if (type(action) is not int or type(before) is not str or type(after) is not str
+            or not _plain_number(msg["reward"])
+            or not all(_plain_number(v) and type(k) is str for k, v in rewards.items())):
+        return dumps(msg)
+    parts = ",".join(f"{_q(k)}:{v!r}" for k, v in rewards.items())
+    text = (f'{{"index":{msg["index"]},"round":{msg["round"]},"agent":{_q(msg["agent"])},'
+            f'"action":{action},"state_before":{_q(before)},"state_after":{_q(after)},'
+            f'"rewards":{{{parts}}},"reward":{msg["reward"]!r}')
+    if "profiles_before" in msg:
+        text += (f',"profiles_before":{_ENCODER.encode(msg["profiles_before"])}'
+                 f',"profiles_after":{_ENCODER.encode(msg["profiles_after"])}')
+    return (text + "}").encode()
+
+
+_AGENT_SUFFIX = re.compile(r"_\d+$")
+
+
+def operator_of(agent: str) -> str:
+    """The operator name of an agent: ``human_0`` -> ``human``."""
+    return _AGENT_SUFFIX.sub("", agent)
+
+
+def _true_profiles(base: Any, operators: dict[str, OperatorPolicy]) -> dict[str, Any]:
+    """Every operator's true profile: the game's ``current_profiles()``, else its
+    ``episode_info()['profiles']``, else the policies' ``profile`` attributes."""
+    found: dict[str, Any] = {}
+    if hasattr(base, "current_profiles"):
+        found = dict(base.current_profiles())
+    elif hasattr(base, "episode_info"):
+        found = dict(base.episode_info().get("profiles", {}) or {})
+    out = {}
+    for agent, policy in operators.items():
+        op = operator_of(agent)
+        out[op] = found.get(op, found.get(agent, getattr(policy, "profile", None)))
+    return out
+
+
+class _ResetHook:
+    """A thin proxy that calls ``after_reset()`` right after the game's reset. What
+    ``run_episode`` uses on every step is bound directly, so the proxy costs nothing there."""
+
+    def __init__(self, env: Any, after_reset: Callable[[], None]):
+        self._env = env
+        self._after_reset = after_reset
+        self.step = env.step
+        self.last = env.last
+        self.agent_iter = env.agent_iter
+        self.unwrapped = env.unwrapped
+
+    @property
+    def rewards(self) -> dict:
+        return self._env.rewards
+
+    @property
+    def possible_agents(self) -> list:
+        return self._env.possible_agents
+
+    def reset(self, *args: Any, **kwargs: Any) -> Any:
+        out = self._env.reset(*args, **kwargs)
+        self._after_reset()
+        return out
+
+    def __getattr__(self, name: str) -> Any:
+        return getattr(self._env, name)
+
+
+class _Unbuffered:
+    """A file the MCAP writer writes straight to the OS: each finished chunk reaches the
+    disk (page cache) at once, so a killed process leaves every complete chunk behind for
+    ``coop-sa logs recover``. (The writer would wrap a raw file in a buffer; this does not.)"""
+
+    def __init__(self, path: Path):
+        self.raw = open(path, "wb", buffering=0)  # noqa: SIM115 - closed by close()
+
+    def write(self, data: bytes) -> int:
+        view = memoryview(data)
+        while view:
+            view = view[self.raw.write(view):]
+        return len(data)
+
+    def tell(self) -> int:
+        return self.raw.tell()
+
+    def flush(self) -> None:
+        pass
+
+    def fileno(self) -> int:
+        return self.raw.fileno()
+
+    def close(self) -> None:
+        self.raw.close()
+
+
+class _EpisodeFile:
+    """One MCAP file being written under a temporary name."""
+
+    def __init__(self, final: Path, chunk_size: int, compression: CompressionType, fsync: bool):
+        self.final = final
+        self.temp = final.with_name(f".{final.name}.part")
+        self.fsync = fsync
+        self.stream = _Unbuffered(self.temp)
+        self.pid = os.getpid()
+        self.writer = Writer(self.stream, chunk_size=chunk_size, compression=compression,
+                             enable_crcs=True, enable_data_crcs=True)
+        self.writer.start(profile=PROFILE, library=f"coop-sa/{FORMAT}")
+        self.channels: dict[str, int] = {}
+        for topic, (name, schema) in SCHEMAS.items():
+            sid = self.writer.register_schema(name, "jsonschema", dumps(schema))
+            self.channels[topic] = self.writer.register_channel(topic, "json", sid)
+        self.sequence = 0
+        self.last_time = 0
+
+    def write(self, topic: str, message: dict, data: bytes | None = None) -> None:
+        now = max(time.time_ns(), self.last_time + 1)
+        self.last_time = now
+        self.sequence += 1
+        self.writer.add_message(self.channels[topic], log_time=now,
+                                data=dumps(message) if data is None else data,
+                                publish_time=now, sequence=self.sequence)
+
+    def flush(self) -> None:
+        """End the chunk in progress: everything so far is on disk as complete chunks."""
+        self.writer.flush()
+        if self.fsync:
+            os.fsync(self.stream.fileno())
+
+    def finish(self) -> Path:
+        self.writer.finish()
+        if self.fsync:
+            os.fsync(self.stream.fileno())
+        self.stream.close()
+        os.replace(self.temp, self.final)
+        return self.final
+
+    def abort(self) -> None:
+        self.stream.close()
+        self.temp.unlink(missing_ok=True)
+
+
+def _free_name(folder: Path, stem: str) -> Path:
+    """``folder/stem.mcap``, or ``stem-2.mcap``... if a file (or its temporary) is there:
+    two recorders of one process in one run folder must not overwrite each other."""
+    k = 1
+    while True:
+        path = folder / (f"{stem}.mcap" if k == 1 else f"{stem}-{k}.mcap")
+        if not path.exists() and not path.with_name(f".{path.name}.part").exists():
+            return path
+        k += 1
+
+
+@dataclass
+class EpisodeRecorder:
+    """Plays episodes through ``coop_sa.episode.run_episode`` and records them to MCAP.
+
+    ``per="episode"`` (default): one file per episode, ``directory/run/epNNNNN-s<seed>-p<pid>
+    .mcap``, written as ``.NAME.part`` and renamed once complete; no file is open between
+    episodes, so the recorder can be pickled to workers. ``per="run"``: all episodes of this
+    process in one file, ``directory/run/run-p<pid>.mcap``, written as ``.NAME.part``, the
+    chunk flushed at every episode end and renamed by ``close()`` (also called at exit); a
+    killed process leaves the ``.part`` file, whose finished episodes ``coop-sa logs recover``
+    restores. ``run`` defaults to ``<UTC time>-<game>``. ``game`` and ``game_args`` are stored
+    so that a replay can rebuild the game (keep ``game_args`` JSON-able); ``meta`` goes into
+    every ``/episode`` message.
+    """
+
+    directory: str | Path = DEFAULT_DIR
+    game: str = "unknown"
+    game_args: dict = field(default_factory=dict)
+    run: str | None = None
+    meta: dict = field(default_factory=dict)
+    chunk_size: int = DEFAULT_CHUNK_SIZE
+    compression: str = "zstd"
+    fsync: bool = False
+    per: str = "episode"
+    episodes_written: int = 0
+    last_path: Path | None = None
+    _file: _EpisodeFile | None = field(default=None, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        if self.run is None:
+            stamp = datetime.now(UTC).strftime("%Y%m%dT%H%M%S")
+            safe = re.sub(r"[^A-Za-z0-9_.-]+", "_", self.game)
+            self.run = f"{stamp}-{safe}"
+        if self.compression not in ("zstd", "none"):
+            raise CoopSAError(f"compression must be 'zstd' or 'none', got {self.compression!r}")
+        if self.per not in PER:
+            raise CoopSAError(f"recording per {self.per!r}: choose one of {PER}")
+
+    def __getstate__(self) -> dict:
+        state = dict(self.__dict__)
+        state["_file"] = None   # a worker opens its own file
+        return state
+
+    def __enter__(self) -> EpisodeRecorder:
+        return self
+
+    def __exit__(self, *exc: Any) -> None:
+        self.close()
+
+    def close(self) -> None:
+        """Finish the run file (``per="run"``): footer written, renamed to its final name."""
+        if self._file is not None:
+            f, self._file = self._file, None
+            self.last_path = f.finish()
+
+    @property
+    def run_dir(self) -> Path:
+        return Path(self.directory) / str(self.run)
+
+    def _open(self, seed: int) -> _EpisodeFile:
+        run_dir = self.run_dir
+        try:
+            run_dir.mkdir(parents=True, exist_ok=True)
+        except OSError as exc:
+            raise CoopSAError(f"cannot create log folder {str(run_dir)!r}: "
+                              f"{exc.strerror}") from None
+        comp = CompressionType.ZSTD if self.compression == "zstd" else CompressionType.NONE
+        if self.per == "run":
+            if self._file is None or self._file.pid != os.getpid():
+                self._file = _EpisodeFile(_free_name(run_dir, f"run-p{os.getpid()}"),
+                                          self.chunk_size, comp, self.fsync)
+                atexit.register(self.close)
+            return self._file
+        stem = f"ep{self.episodes_written:05d}-s{seed}-p{os.getpid()}"
+        return _EpisodeFile(_free_name(run_dir, stem), self.chunk_size, comp, self.fsync)
+
+    def run_episode(self, env: Any, arbiter: Arbiter, operators: dict[str, OperatorPolicy],
+                    seed: int, options: dict | None = None, meta: dict | None = None,
+                    on_step: Callable[[Step, Any], None] | None = None) -> EpisodeResult:
+        """``coop_sa.episode.run_episode`` with every message recorded; returns its result."""
+        out = self._open(seed)
+        base = env.unwrapped
+        has_profiles = hasattr(base, "current_profiles")
+        state: dict[str, Any] = {"index": 0, "round": 0, "belief_started": False,
+                                 "terminated": False, "truncated": False}
+        started = time.perf_counter()
+
+        def after_reset() -> None:
+            agents = list(env.possible_agents)
+            profiles = _true_profiles(base, {a: operators[a] for a in agents[1:]
+                                             if a in operators})
+            info = dict(base.episode_info()) if hasattr(base, "episode_info") else {}
+            out.write("/episode", {
+                "format": FORMAT, "game": self.game, "game_args": self.game_args,
+                "level": (meta or {}).get("level", self.meta.get("level", info.get("level"))),
+                "seed": int(seed), "options": options, "episode": self.episodes_written,
+                "run": self.run, "agents": agents,
+                "operators": [{"agent": a, "operator": operator_of(a),
+                               "policy": getattr(operators.get(a), "name",
+                                                 type(operators.get(a)).__name__),
+                               "profile": profiles.get(operator_of(a))} for a in agents[1:]],
+                "profiles": profiles, "arbiter": getattr(arbiter, "name",
+                                                         type(arbiter).__name__),
+                "initial_state": base.abstract_state(), "start_info": info,
+                "meta": {**self.meta, **(meta or {})}})
+            state["profiles"] = dict(base.current_profiles()) if has_profiles else None
+            state["header"] = True
+
+        def record(step: Step, env_: Any) -> None:
+            if not state["belief_started"]:
+                state["belief_started"] = True
+                belief = arbiter.belief
+                if belief is not None:
+                    out.write("/belief", {"step": -1, "state": step.state_before,
+                                          "belief": dict(belief)})
+            msg = {"index": state["index"], "round": state["round"], "agent": step.agent,
+                   "action": step.action, "state_before": step.state_before,
+                   "state_after": step.state_after, "rewards": step.rewards,
+                   "reward": step.rewards.get(ARBITER, 0.0)}
+            if has_profiles:
+                now = dict(base.current_profiles())
+                msg["profiles_before"] = state["profiles"]
+                msg["profiles_after"] = now
+                state["profiles"] = now
+            out.write("/step", msg, encode_step(msg))
+            if step.agent != ARBITER:
+                belief = arbiter.belief
+                if belief is not None:
+                    out.write("/belief", {"step": state["index"], "state": step.state_after,
+                                          "belief": dict(belief)})
+                state["round"] += 1
+            state["index"] += 1
+            state["terminated"] = any(base.terminations.values())
+            state["truncated"] = any(base.truncations.values())
+            if on_step is not None:
+                on_step(step, env_)
+
+        try:
+            result = run_episode(_ResetHook(env, after_reset), arbiter, operators, seed,
+                                 on_step=record, options=options)
+            out.write("/episode_end", {
+                "total_reward": result.total_reward, "steps": len(result.steps),
+                "rounds": result.n_rounds, "choices": result.choices, "info": result.info,
+                "terminated": state["terminated"], "truncated": state["truncated"],
+                "complete": True, "wall_time_s": time.perf_counter() - started})
+            if self.per == "run":
+                out.flush()
+                self.last_path = out.temp
+            else:
+                self.last_path = out.finish()
+        except BaseException:
+            if self.per == "run" and state.get("header"):  # mark this episode incomplete
+                out.write("/episode_end", {"total_reward": 0.0, "steps": state["index"],
+                                           "rounds": state["round"], "complete": False})
+                out.flush()
+            elif self.per == "episode":
+                out.abort()
+            raise
+        self.episodes_written += 1
+        return result
+
+
+def run_recorded(recorder: EpisodeRecorder | None, env: Any, arbiter: Arbiter,
+                 operators: dict[str, OperatorPolicy], seed: int, options: dict | None = None,
+                 meta: dict | None = None,
+                 on_step: Callable[[Step, Any], None] | None = None) -> EpisodeResult:
+    """Play one episode, recorded if ``recorder`` is not None (what every command calls)."""
+    if recorder is None:
+        return run_episode(env, arbiter, operators, seed, on_step=on_step, options=options)
+    return recorder.run_episode(env, arbiter, operators, seed, options=options, meta=meta,
+                                on_step=on_step)
+
+
+# command-line helpers --------------------------------------------------------------------
+def add_record_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add ``--record DIR`` (default ``logs``) and ``--no-record`` to a command."""
+    group = parser.add_argument_group("recording")
+    group.add_argument("--record", metavar="DIR", default=DEFAULT_DIR,
+                       help="folder for the MCAP recordings, one file per episode "
+                            f"(default: {DEFAULT_DIR}/)")
+    group.add_argument("--no-record", action="store_true",
+                       help="do not record the episodes")
+    group.add_argument("--record-per", choices=PER, default="episode",
+                       help="one MCAP file per episode (default) or one per run and process")
+
+
+def recorder_from_args(args: argparse.Namespace, game: str, game_args: dict | None = None,
+                       meta: dict | None = None, run: str | None = None
+                       ) -> EpisodeRecorder | None:
+    """The recorder the parsed ``--record`` / ``--no-record`` options ask for (None: off)."""
+    if getattr(args, "no_record", False):
+        return None
+    return EpisodeRecorder(directory=getattr(args, "record", DEFAULT_DIR), game=game,
+                           game_args=dict(game_args or {}), meta=dict(meta or {}), run=run,
+                           per=getattr(args, "record_per", "episode"))

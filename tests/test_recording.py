@@ -1,0 +1,280 @@
+"""The recorder: files mcap's own reader validates, counts that match, exact replay,
+beliefs, clean failure, the command-line helpers and one-line errors for damaged files."""
+
+from __future__ import annotations
+
+import argparse
+import json
+
+import numpy as np
+import pytest
+from mcap.reader import NonSeekingReader, make_reader
+
+from coop_sa.agents import Arbiter
+from coop_sa.arbiters import AlwaysArbiter, RandomArbiter
+from coop_sa.belief import update_belief
+from coop_sa.cli import main
+from coop_sa.log_reader import log_files, read_log, read_logs, replay_episode
+from coop_sa.recording import (
+    SCHEMAS,
+    EpisodeRecorder,
+    LogError,
+    add_record_arguments,
+    recorder_from_args,
+    run_recorded,
+)
+from games.model_game import ModelGame, ModelOperator
+
+
+class BayesArbiter(Arbiter):
+    """Always picks operator ``index`` and keeps the exact Bayes belief over hidden states."""
+
+    name = "bayes-test"
+
+    def __init__(self, model, index: int = 0):
+        self.model, self.index = model, index
+
+    def reset(self, rng, n_operators):
+        super().reset(rng, n_operators)
+        self.b = self.model.b0.copy()
+        self.x = self.model.x0
+
+    def act(self, observation, mask=None):
+        self.x = self.model.obs_index(observation)
+        return self.index
+
+    def observe(self, action, observation):
+        x2 = self.model.obs_index(observation)
+        self.b, _ = update_belief(self.model, self.b, self.x, action, x2)
+        self.x = x2
+
+    @property
+    def belief(self):
+        return {h: float(p) for h, p in zip(self.model.hidden_labels, self.b, strict=True)}
+
+
+def operators_for(game):
+    return {a: ModelOperator() for a in game.operator_agents}
+
+
+def test_counts_match_mcap_summary_with_crcs(tmp_path):
+    game = ModelGame()
+    rec = EpisodeRecorder(tmp_path, game="model", run="r")
+    results = [rec.run_episode(game, BayesArbiter(game.momdp), operators_for(game), seed=s)
+               for s in range(5)]
+    files = sorted((tmp_path / "r").glob("*.mcap"))
+    assert len(files) == 5
+    assert not list((tmp_path / "r").glob(".*"))  # no temporary file left
+    for path, result in zip(files, results, strict=True):
+        with open(path, "rb") as f:
+            reader = make_reader(f, validate_crcs=True)
+            summary = reader.get_summary()
+            stats = summary.statistics
+            topics = {c.id: c.topic for c in summary.channels.values()}
+            counts = {topics[cid]: n for cid, n in stats.channel_message_counts.items()}
+            rounds = result.n_rounds
+            assert counts == {"/episode": 1, "/step": len(result.steps),
+                              "/belief": rounds + 1, "/episode_end": 1}
+            assert stats.schema_count == 4 and stats.channel_count == 4
+            assert {s.name for s in summary.schemas.values()} == {n for n, _ in SCHEMAS.values()}
+            assert all(s.encoding == "jsonschema" for s in summary.schemas.values())
+            assert all(c.message_encoding == "json" for c in summary.channels.values())
+            assert all(ci.compression == "zstd" for ci in summary.chunk_indexes)
+            messages = list(reader.iter_messages())
+            assert len(messages) == stats.message_count == sum(counts.values())
+        with open(path, "rb") as f:  # the sequential reader also checks the data-section CRC
+            seq = list(NonSeekingReader(f, validate_crcs=True).iter_messages())
+        assert len(seq) == stats.message_count
+        steps = [json.loads(m.data) for _, c, m in seq if c.topic == "/step"]
+        assert [(s["agent"], s["action"], s["state_before"], s["state_after"])
+                for s in steps] == [(s.agent, s.action, s.state_before, s.state_after)
+                                    for s in result.steps]
+
+
+def test_episode_content_and_belief(tmp_path):
+    """Hand-derived belief: with b0 = 0.5/0.5 the human succeeding at t1 gives
+    P(expert) = 0.8*0.5 / (0.8*0.5 + 0.6*0.5) = 4/7; failing gives 0.2/(0.2+0.4) = 1/3."""
+    game = ModelGame()
+    rec = EpisodeRecorder(tmp_path, game="model", game_args={}, meta={"level": "none"})
+    seen = set()
+    for seed in range(30):
+        rec.run_episode(game, BayesArbiter(game.momdp), operators_for(game), seed=seed)
+        (ep,) = read_log(rec.last_path)
+        h = ep.header
+        assert h["seed"] == seed and h["game"] == "model" and h["level"] == "none"
+        assert h["agents"] == ["arbiter_0", "human_0", "robot_0"]
+        assert h["profiles"]["human"] in ("novice", "expert")
+        assert h["operators"][0] == {"agent": "human_0", "operator": "human",
+                                     "policy": "model-operator",
+                                     "profile": h["profiles"]["human"]}
+        assert ep.beliefs[0] == {"step": -1, "state": "t1",
+                                 "belief": {"human=novice": 0.5, "human=expert": 0.5}}
+        first = ep.steps[1]["state_after"]
+        expert = ep.beliefs[1]["belief"]["human=expert"]
+        assert expert == pytest.approx(4 / 7 if first == "s1" else 1 / 3, abs=1e-12)
+        seen.add(first)
+        assert ep.complete and ep.end["terminated"] and not ep.end["truncated"]
+        assert ep.end["total_reward"] == sum(s["reward"] for s in ep.steps)
+    assert seen == {"s1", "f1"}
+
+
+def test_replay_is_exact_and_detects_tampering(tmp_path):
+    game = ModelGame(max_rounds=50)
+    rec = EpisodeRecorder(tmp_path, game="model")
+    for seed in range(40):
+        rec.run_episode(game, RandomArbiter(), operators_for(game), seed=seed,
+                        options={"profiles": {"human": "expert"}} if seed % 2 else None)
+    episodes = read_logs([tmp_path])
+    assert len(episodes) == 40
+    fresh = ModelGame(max_rounds=50)
+    assert all(replay_episode(fresh, ep) == [] for ep in episodes)
+    ep = episodes[0]
+    arb = next(s for s in ep.steps if s["agent"] == "arbiter_0")
+    arb["action"] = 1 - arb["action"]
+    assert replay_episode(fresh, ep)
+    assert main(["replay", str(tmp_path), "--verify"]) == 0
+
+
+def test_failed_episode_leaves_no_file(tmp_path):
+    class Boom(ModelOperator):
+        def act(self, observation):
+            raise RuntimeError("boom")
+
+    game = ModelGame()
+    rec = EpisodeRecorder(tmp_path, game="model", run="r")
+    with pytest.raises(RuntimeError):
+        rec.run_episode(game, AlwaysArbiter(0), {a: Boom() for a in game.operator_agents},
+                        seed=0)
+    assert list((tmp_path / "r").iterdir()) == []
+
+
+def test_record_arguments_and_helper(tmp_path):
+    parser = argparse.ArgumentParser()
+    add_record_arguments(parser)
+    args = parser.parse_args([])
+    assert args.record == "logs" and not args.no_record
+    rec = recorder_from_args(args, game="model")
+    assert isinstance(rec, EpisodeRecorder) and str(rec.directory) == "logs"
+    assert recorder_from_args(parser.parse_args(["--no-record"]), game="model") is None
+    args = parser.parse_args(["--record", str(tmp_path / "elsewhere")])
+    rec = recorder_from_args(args, game="model", run="x")
+    game = ModelGame()
+    run_recorded(rec, game, RandomArbiter(), operators_for(game), seed=1)
+    assert len(list((tmp_path / "elsewhere" / "x").glob("*.mcap"))) == 1
+    plain = run_recorded(None, game, RandomArbiter(), operators_for(game), seed=1)
+    assert plain.n_rounds == 2
+
+
+def test_globs_and_folders(tmp_path):
+    game = ModelGame()
+    for run in ("a", "b"):
+        rec = EpisodeRecorder(tmp_path, game="model", run=run)
+        for seed in range(3):
+            rec.run_episode(game, RandomArbiter(), operators_for(game), seed=seed)
+    (tmp_path / "a" / ".ep99999-s0-p1.mcap.part").write_bytes(b"junk")
+    assert len(log_files([tmp_path])) == 6
+    assert len(log_files([str(tmp_path / "*" / "*.mcap")])) == 6
+    assert len(log_files([tmp_path / "a", str(tmp_path / "a" / "*.mcap")])) == 3
+    with pytest.raises(LogError, match="no file matches"):
+        log_files([str(tmp_path / "zzz*.mcap")])
+
+
+@pytest.fixture
+def damaged(tmp_path):
+    game = ModelGame()
+    rec = EpisodeRecorder(tmp_path, game="model", run="r")
+    rec.run_episode(game, RandomArbiter(), operators_for(game), seed=0)
+    good = rec.last_path.read_bytes()
+    files = {"truncated": good[: len(good) - 40], "cut_early": good[:200],
+             "not_mcap": b"hello world, not a log", "empty": b""}
+    flipped = bytearray(good)
+    flipped[len(flipped) // 3] ^= 0xFF
+    files["flipped"] = bytes(flipped)
+    rng = np.random.default_rng(0)
+    for k in range(20):
+        noisy = bytearray(good)
+        for i in rng.integers(8, len(good), size=3):
+            noisy[i] = rng.integers(256)
+        files[f"noisy{k}"] = bytes(noisy)
+    paths = {}
+    for name, data in files.items():
+        p = tmp_path / f"{name}.mcap"
+        p.write_bytes(data)
+        paths[name] = p
+    return paths
+
+
+def test_damaged_files_raise_log_error(damaged):
+    for name in ("truncated", "cut_early", "not_mcap", "empty", "flipped"):
+        with pytest.raises(LogError) as info:
+            read_log(damaged[name])
+        assert str(damaged[name]) in str(info.value)
+    with pytest.raises(LogError, match="truncated"):
+        read_log(damaged["truncated"])
+    with pytest.raises(LogError, match="not an MCAP file"):
+        read_log(damaged["not_mcap"])
+    with pytest.raises(LogError, match="corrupt"):
+        read_log(damaged["flipped"])
+
+
+def test_damaged_files_are_one_line_at_the_cli(damaged, capsys):
+    for name, path in damaged.items():
+        for argv in (["replay", str(path)], ["logs", "recover", str(path), "-o",
+                                              str(path.with_suffix(".out"))]):
+            status = main(argv)
+            err = capsys.readouterr().err
+            if status == 0:  # noise that missed every checked byte, or a recoverable file
+                continue
+            assert status == 2, (name, argv)
+            lines = err.strip().splitlines()
+            assert len(lines) == 1 and lines[0].startswith("coop-sa: error: "), (name, err)
+            assert "Traceback" not in err
+    assert main(["logs", "info", str(damaged["truncated"])]) == 2
+    out = capsys.readouterr().out
+    assert out.startswith("BAD") and "recoverable" in out
+
+
+def test_fast_step_encoding_matches_json():
+    from coop_sa.recording import dumps, encode_step
+    base = {"index": 3, "round": 1, "agent": "human_0", "action": 2, "state_before": 'a"b\\c',
+            "state_after": "é|x", "rewards": {"arbiter_0": -0.1, "human_0": 1e-300},
+            "reward": -0.1}
+    variants = [base, {**base, "action": np.int64(2)}, {**base, "reward": float("nan")},
+                {**base, "action": [0.5, 1.0]}, {**base, "rewards": {"a": 3}, "reward": 3},
+                {**base, "profiles_before": {"human": "novice"},
+                 "profiles_after": {"human": "expert"}}]
+    for msg in variants:
+        assert json.loads(encode_step(msg)) == json.loads(dumps(msg)) or msg is variants[2]
+    assert json.loads(encode_step(variants[2]))["reward"] != 0  # NaN goes the slow way
+
+
+def test_run_mode_marks_a_failed_episode_incomplete(tmp_path):
+    from coop_sa.estimation import count_transitions
+
+    class BoomLater(ModelOperator):
+        def act(self, observation):
+            raise RuntimeError("boom")
+
+    game = ModelGame()
+    good = operators_for(game)
+    with EpisodeRecorder(tmp_path, game="model", run="r", per="run") as rec:
+        rec.run_episode(game, AlwaysArbiter(1), good, seed=0)
+        with pytest.raises(RuntimeError):
+            rec.run_episode(game, AlwaysArbiter(1), {a: BoomLater() for a in good}, seed=1)
+        rec.run_episode(game, AlwaysArbiter(1), good, seed=2)
+    (path,) = (tmp_path / "r").glob("*.mcap")
+    episodes = read_log(path)
+    assert [ep.header["seed"] for ep in episodes] == [0, 1, 2]
+    assert [ep.complete for ep in episodes] == [True, False, True]
+    counts = count_transitions(episodes)
+    assert counts.episodes == 2 and counts.skipped_incomplete == 1
+
+
+def test_two_recorders_in_one_run_folder_do_not_collide(tmp_path):
+    game = ModelGame()
+    for per in ("episode", "run"):
+        recs = [EpisodeRecorder(tmp_path, game="model", run=per, per=per) for _ in range(2)]
+        for rec in recs:
+            rec.run_episode(game, RandomArbiter(), operators_for(game), seed=0)
+            rec.close()
+        assert len(list((tmp_path / per).glob("*.mcap"))) == 2

@@ -1,0 +1,30 @@
+"""docs/recording.md's first session runs as written."""
+
+from __future__ import annotations
+
+import os
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+DOC = (ROOT / "docs" / "recording.md").read_text()
+
+
+def test_first_session_runs_as_written(tmp_path):
+    script = re.findall(r"```sh\n(.*?)```", DOC, flags=re.S)[0]
+    env = {**os.environ, "PATH": f"{Path(sys.executable).parent}{os.pathsep}{os.environ['PATH']}",
+           "PYTHONPATH": str(ROOT)}
+    proc = subprocess.run(["bash", "-e", "-c", script], cwd=tmp_path, env=env,
+                          capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stderr
+    out = proc.stdout
+    assert "files 300, episodes 300 (300 complete)" in out
+    assert "wrote estimated.toml and estimated.estimate.json" in out
+    assert "[operators.human.performance.expert]" in out
+    assert "verified 300 episode(s): 300 replay exactly, 0 differ" in out
+    assert "BAD  cut.mcap: truncated" in out and "(exit status 2)" in out
+    assert "cut.mcap: recovered" in out
+    assert out.rstrip().splitlines()[-1].startswith("OK   cut.mcap: 1 episode(s) (1 complete)")
+    assert (tmp_path / "estimated.estimate.json").exists()
