@@ -1,0 +1,92 @@
+"""``coop-sa tournament CONFIG.toml``: run a tournament, print and write its table and plot."""
+
+from __future__ import annotations
+
+import json
+import os
+import sys
+import time
+from pathlib import Path
+
+from coop_sa.errors import ParameterError
+
+DEFAULT_OUT = Path("results") / "tournament"
+
+
+def register(sub) -> None:
+    p = sub.add_parser(
+        "tournament", help="run arbiters against each other on any game (TOML config)",
+        description="Play every arbiter of CONFIG in every cell of its parameter sweep, on the "
+                    "same seeds (common random numbers); resume from the store in --out if it "
+                    "exists; print mean +- 95% CI and paired differences to the baseline; "
+                    "write summary.csv, summary.json and a PNG plot. See docs/tournament.md.")
+    p.add_argument("config", help="tournament config (TOML)")
+    p.add_argument("--workers", type=int, default=None, metavar="W",
+                   help="worker processes (default: one per CPU; 1 = play in this process)")
+    p.add_argument("--backend", choices=["process", "ray"], default="process",
+                   help="process pool (default) or Ray (local, or the cluster in RAY_ADDRESS)")
+    p.add_argument("--out", type=Path, default=None, metavar="DIR",
+                   help=f"output folder (default: {DEFAULT_OUT}/<name>); it holds the "
+                        "episode store episodes.jsonl that a restart resumes from")
+    p.add_argument("--episodes", type=int, default=None, metavar="N",
+                   help="episodes per cell and arbiter (overrides [run] episodes)")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.set_defaults(func=run)
+
+
+def _plot_axis(config) -> str | None:
+    """The sweep parameter to plot against: the first with more than one numeric value."""
+    for key, values in config.sweep.items():
+        if len(values) > 1 and all(isinstance(v, int | float) and not isinstance(v, bool)
+                                   for v in values):
+            return key
+    for key, values in config.sweep.items():
+        if len(values) > 1:
+            return key
+    return config.swept_operators[0] if config.swept_operators else None
+
+
+def run(args) -> int:
+    from coop_sa.tournament import (
+        format_table,
+        load_config,
+        plot_sweep,
+        run_tournament,
+        summarize,
+        timing,
+        write_tables,
+    )
+
+    # A user's own game, operator or arbiter may sit beside the config or in the cwd.
+    for entry in (str(Path(args.config).resolve().parent), os.getcwd()):
+        if entry not in sys.path:
+            sys.path.append(entry)
+    config = load_config(args.config)
+    if args.episodes is not None:
+        if args.episodes < 1:
+            raise ParameterError(f"--episodes must be >= 1, got {args.episodes}")
+        config = config.with_episodes(args.episodes)
+    out = args.out if args.out is not None else DEFAULT_OUT / config.name
+    start = time.perf_counter()
+    records = run_tournament(config, out / "episodes.jsonl", workers=args.workers,
+                             backend=args.backend, progress=not args.no_progress)
+    wall = time.perf_counter() - start
+    rows = summarize(records, config)
+    csv_path, json_path = write_tables(rows, out)
+    print(format_table(rows, config.metric))
+    print(f"baseline: {config.baseline}; diff = arbiter - baseline, paired by seed")
+    written = [csv_path, json_path]
+    x = _plot_axis(config)
+    if x is not None:
+        written.append(plot_sweep(rows, x=x, out=out / f"{config.metric}_vs_{x}.png",
+                                  ylabel=f"{config.metric} (mean +- 95% CI)",
+                                  title=config.name))
+    split = timing(records)
+    (out / "timing.json").write_text(json.dumps({"wall_seconds_this_run": wall, **split},
+                                                indent=1) + "\n", encoding="utf-8")
+    plan = sum(t["plan_seconds"] for t in split.values())
+    sim = sum(t["sim_seconds"] for t in split.values())
+    print(f"wall {wall:.1f} s this run; over all stored episodes: planning {plan:.1f} s, "
+          f"simulation {sim:.1f} s (summed over workers)")
+    print("wrote " + ", ".join(str(p) for p in written + [out / "timing.json"]))
+    return 0

@@ -1,0 +1,202 @@
+"""A tournament worker: plays batches of episodes of one (cell, arbiter).
+
+A worker builds each game, operator and arbiter once per cell (a model is built, or value
+iteration solved, once per worker and cell, not per episode) and keeps them in a small LRU
+cache. Everything is found through ``coop_sa.registry``: the runner imports no game. The same
+class runs in this process, in a spawned worker process, or as a Ray actor.
+"""
+
+from __future__ import annotations
+
+import copy
+import inspect
+import json
+import sys
+import time
+import traceback
+from collections import OrderedDict
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+
+from coop_sa import registry
+from coop_sa.agents import Arbiter
+from coop_sa.episode import ARBITER, run_episode
+from coop_sa.errors import CoopSAError, PluginError
+from coop_sa.tournament.config import PlayerSpec, TournamentConfig, load_config
+
+# A task: (index of the cell in config.cells(), arbiter label, seeds to play).
+Task = tuple[int, str, list[int]]
+CACHE_SIZE = 32
+
+
+def _takes_game_params(obj: Any) -> bool:
+    try:
+        params = inspect.signature(obj).parameters.values()
+    except (TypeError, ValueError):
+        return False
+    return any(p.name == "game_params" or p.kind is p.VAR_KEYWORD for p in params)
+
+
+def build_player(group: str, spec: PlayerSpec, game_params: dict[str, Any]) -> Any:
+    """``factory(game_params=..., **kwargs)``; a factory without ``game_params`` gets kwargs."""
+    factory = registry.resolve(group, spec.name)
+    if not callable(factory):
+        raise PluginError(f"{group[:-1]} {spec.name!r} is not callable: {factory!r}")
+    kwargs = dict(spec.kwargs)
+    if _takes_game_params(factory):
+        kwargs["game_params"] = copy.deepcopy(game_params)
+    try:
+        player = factory(**kwargs)
+    except CoopSAError:
+        raise
+    except TypeError as exc:
+        raise PluginError(f"{group[:-1]} {spec.name!r} rejected its arguments "
+                          f"{sorted(spec.kwargs)}: {exc}") from None
+    if not (hasattr(player, "act") and hasattr(player, "reset")):
+        raise PluginError(f"{group[:-1]} {spec.name!r} built {type(player).__name__}, which "
+                          f"has no act/reset (see coop_sa.agents)")
+    return player
+
+
+class TimedArbiter(Arbiter):
+    """Wraps an arbiter to time its planning (reset, act and observe) for the timing split."""
+
+    def __init__(self, inner: Any):
+        self.inner = inner
+        self.name = getattr(inner, "name", "arbiter")
+        self.seconds = 0.0
+
+    def reset(self, rng: np.random.Generator, n_operators: int) -> None:
+        self.seconds = 0.0
+        t = time.perf_counter()
+        self.inner.reset(rng, n_operators)
+        self.seconds += time.perf_counter() - t
+
+    def act(self, observation: Any, mask: np.ndarray | None = None) -> int:
+        t = time.perf_counter()
+        choice = self.inner.act(observation, mask)
+        self.seconds += time.perf_counter() - t
+        return choice
+
+    def observe(self, action: int, observation: Any) -> None:
+        t = time.perf_counter()
+        self.inner.observe(action, observation)
+        self.seconds += time.perf_counter() - t
+
+    @property
+    def belief(self) -> dict[str, float] | None:
+        return getattr(self.inner, "belief", None)
+
+
+class _LRU(OrderedDict):
+    def get_or_build(self, key: str, build: Callable[[], Any]) -> Any:
+        if key in self:
+            self.move_to_end(key)
+            return self[key]
+        value = build()
+        self[key] = value
+        while len(self) > CACHE_SIZE:
+            self.popitem(last=False)
+        return value
+
+
+class Worker:
+    """Plays tasks of one tournament; ``run(task)`` returns one record per episode."""
+
+    def __init__(self, config: dict[str, Any], sys_path: list[str] | None = None,
+                 source: str = "<config>"):
+        for entry in sys_path or []:
+            if entry not in sys.path:
+                sys.path.append(entry)
+        self.config: TournamentConfig = load_config(config, source=source)
+        self.cells = self.config.cells()
+        self.cache = _LRU()
+
+    def _env(self, game_params: dict[str, Any]) -> Any:
+        def build():
+            factory = registry.resolve("games", self.config.game)
+            try:
+                env = factory(**game_params)
+            except CoopSAError:
+                raise
+            except TypeError as exc:
+                raise PluginError(f"game {self.config.game!r} rejected its parameters "
+                                  f"{sorted(game_params)}: {exc}") from None
+            agents = list(env.possible_agents)
+            wanted = set(agents[1:])
+            given = set(self.config.operators)
+            if agents[0] != ARBITER:
+                raise PluginError(f"game {self.config.game!r}: first agent must be "
+                                  f"{ARBITER!r}, got {agents[0]!r}")
+            if wanted != given:
+                raise PluginError(
+                    f"game {self.config.game!r} has operator agents {sorted(wanted)}, "
+                    f"[operators] names {sorted(given)}: missing {sorted(wanted - given)}, "
+                    f"unknown {sorted(given - wanted)}")
+            return env
+        return self.cache.get_or_build(json.dumps(["game", game_params], sort_keys=True,
+                                                  default=str), build)
+
+    def _player(self, group: str, spec: PlayerSpec, game_params: dict[str, Any],
+                slot: str) -> Any:
+        key = json.dumps([group, slot, spec.key(), game_params], sort_keys=True, default=str)
+        return self.cache.get_or_build(key, lambda: build_player(group, spec, game_params))
+
+    def run(self, task: Task) -> list[dict[str, Any]]:
+        cell_index, label, seeds = task
+        cell = self.cells[cell_index]
+        game_params = self.config.cell_game_params(cell)
+        env = self._env(game_params)
+        operators = {agent: self._player("operators", spec, game_params, agent)
+                     for agent, spec in self.config.cell_operators(cell).items()}
+        arbiter = TimedArbiter(self._player("arbiters", self.config.arbiters[label],
+                                            game_params, label))
+        return [self._episode(env, arbiter, operators, cell, label, seed) for seed in seeds]
+
+    def _episode(self, env, arbiter: TimedArbiter, operators, cell, label, seed) -> dict:
+        start = time.perf_counter()
+        try:
+            result = run_episode(env, arbiter, operators, seed)
+        except CoopSAError:
+            raise
+        except Exception as exc:  # a bug in a game, operator or arbiter: say where
+            frame = traceback.extract_tb(exc.__traceback__)[-1]
+            raise PluginError(
+                f"episode failed (cell {cell}, arbiter {label!r}, seed {seed}): "
+                f"{type(exc).__name__}: {exc} at {frame.filename}:{frame.lineno}") from None
+        wall = time.perf_counter() - start
+        return {"cell": cell, "arbiter": label, "seed": int(seed),
+                "metric": self._metric(result), "return": float(result.total_reward),
+                "rounds": result.n_rounds, "info": result.info,
+                "plan_seconds": arbiter.seconds,
+                "sim_seconds": max(wall - arbiter.seconds, 0.0)}
+
+    def _metric(self, result) -> float:
+        metric = self.config.metric
+        if metric == "return":
+            return float(result.total_reward)
+        if metric not in result.info:
+            raise PluginError(f"metric {metric!r} is not a key of game {self.config.game!r}'s "
+                              f"episode_info() (keys: {sorted(result.info)}) nor 'return'")
+        value = result.info[metric]
+        try:
+            return float(value)
+        except (TypeError, ValueError):
+            raise PluginError(f"metric {metric!r} of game {self.config.game!r} is not a "
+                              f"number: {value!r}") from None
+
+
+# The process backend: one Worker per spawned process, made by the pool's initializer.
+_WORKER: Worker | None = None
+
+
+def init_process(config: dict[str, Any], source: str) -> None:
+    global _WORKER
+    _WORKER = Worker(config, source=source)
+
+
+def run_in_process(task: Task) -> list[dict[str, Any]]:
+    assert _WORKER is not None, "init_process was not called"
+    return _WORKER.run(task)
