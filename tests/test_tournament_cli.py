@@ -51,7 +51,7 @@ def cli(config: Path, out: Path, *extra: str) -> subprocess.Popen:
     return subprocess.Popen(
         [sys.executable, "-c", "import sys; from coop_sa.cli import main; sys.exit(main())",
          "tournament", str(config), "--out", str(out), "--workers", "2", "--no-progress",
-         *extra],
+         "--record", str(out / "logs"), *extra],
         cwd=ROOT, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
         start_new_session=True)   # its own process group: the kill takes the workers too
 
@@ -115,9 +115,17 @@ def test_episodes_option_and_in_process_run(tmp_path, capsys):
     config.write_text(CONFIG.replace("sleep = 0.002", "sleep = 0.0"))
     out = tmp_path / "o"
     assert main(["tournament", str(config), "--out", str(out), "--workers", "1",
-                 "--episodes", "12", "--no-progress"]) == 0
+                 "--episodes", "12", "--no-progress", "--record", str(tmp_path / "logs")]) == 0
     rows = json.loads((out / "summary.json").read_text())
     assert all(r["runs"] == 12 for r in rows) and len(rows) == 4
+    # every episode played was recorded, with its cell and arbiter, in per-batch files
+    from coop_sa.log_reader import read_logs
+
+    episodes = read_logs([tmp_path / "logs"])
+    assert len(episodes) == 48
+    labels = sorted({(json.dumps(e.header["meta"]["cell"], sort_keys=True),
+                      e.header["meta"]["arbiter_label"]) for e in episodes})
+    assert len(labels) == 4
     timing = json.loads((out / "timing.json").read_text())
     assert timing["robot"]["episodes"] == 24
     assert "planning" in capsys.readouterr().out

@@ -9,6 +9,7 @@ import time
 from pathlib import Path
 
 from coop_sa.errors import ParameterError
+from coop_sa.recording import add_record_arguments, recorder_from_args
 
 DEFAULT_OUT = Path("results") / "tournament"
 
@@ -31,7 +32,9 @@ def register(sub) -> None:
     p.add_argument("--episodes", type=int, default=None, metavar="N",
                    help="episodes per cell and arbiter (overrides [run] episodes)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
-    p.set_defaults(func=run)
+    add_record_arguments(p)
+    # one MCAP file per batch of episodes (and worker), not one per episode
+    p.set_defaults(func=run, record_per="run")
 
 
 def _plot_axis(config) -> str | None:
@@ -68,8 +71,11 @@ def run(args) -> int:
         config = config.with_episodes(args.episodes)
     out = args.out if args.out is not None else DEFAULT_OUT / config.name
     start = time.perf_counter()
+    recorder = recorder_from_args(args, game=config.game, run=f"tournament-{config.name}",
+                                  meta={"tournament": config.name})
     records = run_tournament(config, out / "episodes.jsonl", workers=args.workers,
-                             backend=args.backend, progress=not args.no_progress)
+                             backend=args.backend, progress=not args.no_progress,
+                             recorder=recorder)
     wall = time.perf_counter() - start
     rows = summarize(records, config)
     csv_path, json_path = write_tables(rows, out)

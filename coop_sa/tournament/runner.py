@@ -22,6 +22,7 @@ from typing import Any
 from tqdm import tqdm
 
 from coop_sa.errors import CoopSAError, ParameterError
+from coop_sa.recording import EpisodeRecorder
 from coop_sa.tournament.config import TournamentConfig, cell_key, load_config
 from coop_sa.tournament.store import EpisodeStore
 from coop_sa.tournament.worker import Task, Worker, init_process, run_in_process
@@ -69,17 +70,19 @@ def _user_paths() -> list[str]:
     return found
 
 
-def _serial(config: TournamentConfig, tasks: list[Task]) -> Iterator[list[dict]]:
-    worker = Worker(config.raw, source=config.source)
+def _serial(config: TournamentConfig, tasks: list[Task],
+            recorder: EpisodeRecorder | None = None) -> Iterator[list[dict]]:
+    worker = Worker(config.raw, source=config.source, recorder=recorder)
     for task in tasks:
         yield worker.run(task)
 
 
-def _processes(config: TournamentConfig, tasks: list[Task],
-               workers: int) -> Iterator[list[dict]]:
+def _processes(config: TournamentConfig, tasks: list[Task], workers: int,
+               recorder: EpisodeRecorder | None = None) -> Iterator[list[dict]]:
     # spawn: no fork of a parent that may hold threads (tqdm, Ray) or open models
     pool = ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn"),
-                               initializer=init_process, initargs=(config.raw, config.source))
+                               initializer=init_process,
+                               initargs=(config.raw, config.source, recorder))
     pending = {pool.submit(run_in_process, t) for t in tasks}
     try:
         while pending:
@@ -90,7 +93,8 @@ def _processes(config: TournamentConfig, tasks: list[Task],
         pool.shutdown(wait=True, cancel_futures=True)
 
 
-def _ray(config: TournamentConfig, tasks: list[Task], workers: int | None) -> Iterator[list[dict]]:
+def _ray(config: TournamentConfig, tasks: list[Task], workers: int | None,
+         recorder: EpisodeRecorder | None = None) -> Iterator[list[dict]]:
     try:
         import ray
         import ray.exceptions
@@ -107,7 +111,7 @@ def _ray(config: TournamentConfig, tasks: list[Task], workers: int | None) -> It
         started = True
     n = workers or max(1, int(ray.cluster_resources().get("CPU", 1)))
     actor = ray.remote(num_cpus=1)(Worker)
-    actors = [actor.remote(config.raw, _user_paths(), config.source)
+    actors = [actor.remote(config.raw, _user_paths(), config.source, recorder)
               for _ in range(min(n, len(tasks)))]
     pool = ActorPool(actors)
     try:
@@ -130,8 +134,12 @@ def _ray(config: TournamentConfig, tasks: list[Task], workers: int | None) -> It
 
 def run_tournament(config: TournamentConfig | str | Path | dict[str, Any], store: Path,
                    workers: int | None = None, backend: str = "process",
-                   progress: bool = True) -> list[dict[str, Any]]:
+                   progress: bool = True,
+                   recorder: EpisodeRecorder | None = None) -> list[dict[str, Any]]:
     """Play every missing episode, appending to ``store``; return all records of the config.
+
+    ``recorder``: record every episode played to MCAP (one file per batch of episodes, per
+    worker; see ``coop_sa.recording``); None records nothing.
 
     ``workers``: None = one per CPU; 1 = play in this process (no pool). Records come back
     sorted by cell, arbiter and seed, whatever order they were played in.
@@ -153,11 +161,11 @@ def run_tournament(config: TournamentConfig | str | Path | dict[str, Any], store
     if not tasks:
         batches: Iterator[list[dict]] = iter(())
     elif backend == "ray":
-        batches = _ray(config, tasks, workers)
+        batches = _ray(config, tasks, workers, recorder)
     elif n_workers == 1:
-        batches = _serial(config, tasks)
+        batches = _serial(config, tasks, recorder)
     else:
-        batches = _processes(config, tasks, min(n_workers, len(tasks)))
+        batches = _processes(config, tasks, min(n_workers, len(tasks)), recorder)
     try:
         for batch in batches:
             for record in episode_store.append(batch):

@@ -22,8 +22,9 @@ import numpy as np
 
 from coop_sa import registry
 from coop_sa.agents import Arbiter
-from coop_sa.episode import ARBITER, run_episode
+from coop_sa.episode import ARBITER
 from coop_sa.errors import CoopSAError, PluginError
+from coop_sa.recording import EpisodeRecorder, run_recorded
 from coop_sa.tournament.config import PlayerSpec, TournamentConfig, load_config
 
 # A task: (index of the cell in config.cells(), arbiter label, seeds to play).
@@ -106,7 +107,8 @@ class Worker:
     """Plays tasks of one tournament; ``run(task)`` returns one record per episode."""
 
     def __init__(self, config: dict[str, Any], sys_path: list[str] | None = None,
-                 source: str = "<config>"):
+                 source: str = "<config>", recorder: EpisodeRecorder | None = None):
+        self.recorder = recorder
         for entry in sys_path or []:
             if entry not in sys.path:
                 sys.path.append(entry)
@@ -153,12 +155,21 @@ class Worker:
                      for agent, spec in self.config.cell_operators(cell).items()}
         arbiter = TimedArbiter(self._player("arbiters", self.config.arbiters[label],
                                             game_params, label))
-        return [self._episode(env, arbiter, operators, cell, label, seed) for seed in seeds]
+        if self.recorder is not None:
+            self.recorder.game = self.config.game
+            self.recorder.game_args = dict(game_params)
+        try:
+            return [self._episode(env, arbiter, operators, cell, label, seed) for seed in seeds]
+        finally:
+            if self.recorder is not None:
+                self.recorder.close()   # one finished MCAP file per batch
 
     def _episode(self, env, arbiter: TimedArbiter, operators, cell, label, seed) -> dict:
         start = time.perf_counter()
         try:
-            result = run_episode(env, arbiter, operators, seed)
+            result = run_recorded(self.recorder, env, arbiter, operators, seed,
+                                  meta={"tournament": self.config.name, "cell": cell,
+                                        "arbiter_label": label})
         except CoopSAError:
             raise
         except Exception as exc:  # a bug in a game, operator or arbiter: say where
@@ -192,9 +203,10 @@ class Worker:
 _WORKER: Worker | None = None
 
 
-def init_process(config: dict[str, Any], source: str) -> None:
+def init_process(config: dict[str, Any], source: str,
+                 recorder: EpisodeRecorder | None = None) -> None:
     global _WORKER
-    _WORKER = Worker(config, source=source)
+    _WORKER = Worker(config, source=source, recorder=recorder)
 
 
 def run_in_process(task: Task) -> list[dict[str, Any]]:
