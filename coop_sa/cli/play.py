@@ -1,0 +1,207 @@
+"""``coop-sa play GAME``: play games with an arbiter and operators, print the mean ± 95% CI.
+
+Nothing here knows a particular game: the game, the operators and the arbiter are registry
+names (built-in, entry point or ``package.module:Name``). ``--known`` / ``--unknown`` are
+shorthands for ``--op known_0=NAME`` / ``--op unknown_0=NAME``; any game's operator agents
+can be set with ``--op AGENT=NAME``.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import sys
+from typing import Any
+
+import numpy as np
+
+from coop_sa import registry
+from coop_sa.errors import CoopSAError, ParameterError, PluginError
+
+ALIASES = {"known": "known_0", "unknown": "unknown_0"}
+
+
+def register(sub) -> None:
+    p = sub.add_parser(
+        "play", help="play a game with an arbiter and operators; mean reward with 95%% CI",
+        description="Play GAMES episodes of GAME (seeds SEED, SEED+1, ...) with the given "
+                    "arbiter and operators and print the mean team reward (for Angry Birds: "
+                    "pigs killed) with a 95%% confidence interval. See docs/angry_birds.md.")
+    p.add_argument("game", help="game name (e.g. angry-birds) or package.module:factory")
+    p.add_argument("--known", metavar="NAME", help="operator of agent known_0")
+    p.add_argument("--unknown", metavar="NAME",
+                   help="operator of agent unknown_0; a comma list (random,greedy) draws one "
+                        "per game, uniformly, as its hidden identity")
+    p.add_argument("--op", action="append", default=[], metavar="AGENT=NAME",
+                   help="operator NAME for agent AGENT (any game); repeatable")
+    p.add_argument("--op-arg", action="append", default=[], metavar="AGENT.KEY=VALUE",
+                   help="keyword argument for an agent's operator, e.g. "
+                        "known_0.angle_noise=1.0 (VALUE is JSON, else a string); repeatable")
+    p.add_argument("--arbiter", default="alternate",
+                   help="arbiter name (default: alternate); model-free ones: always-known, "
+                        "always-unknown, alternate, random")
+    p.add_argument("--games", type=int, default=10, help="episodes to play (default: 10)")
+    p.add_argument("--seed", type=int, default=0, help="seed of the first episode (default 0)")
+    p.add_argument("--level", metavar="FILE", help="level file (game argument level=FILE)")
+    p.add_argument("--game-arg", action="append", default=[], metavar="KEY=VALUE",
+                   help="keyword argument for the game factory (VALUE is JSON, else a "
+                        "string); repeatable")
+    p.add_argument("--render", metavar="OUT.gif",
+                   help="write the first episode as an animated GIF (a frame per step)")
+    p.add_argument("--json", action="store_true", help="print a JSON summary instead")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.set_defaults(func=run)
+
+
+def _value(text: str) -> Any:
+    try:
+        return json.loads(text)
+    except json.JSONDecodeError:
+        return text
+
+
+def _pairs(items: list[str], what: str) -> list[tuple[str, str]]:
+    out = []
+    for item in items:
+        key, sep, value = item.partition("=")
+        if not sep or not key:
+            raise ParameterError(f"{what} {item!r} is not of the form KEY=VALUE")
+        out.append((key.strip(), value.strip()))
+    return out
+
+
+def build(group: str, name: str, kwargs: dict[str, Any]) -> Any:
+    """Resolve ``name`` in ``group`` and build it; a PluginError says what does not fit."""
+    factory = registry.resolve(group, name)
+    if not callable(factory):
+        raise PluginError(f"{group[:-1]} {name!r} is {type(factory).__name__}, not a class or "
+                          f"factory")
+    try:
+        obj = factory(**kwargs)
+    except CoopSAError:
+        raise
+    except TypeError as exc:
+        raise PluginError(f"{group[:-1]} {name!r} rejected its arguments {sorted(kwargs)}: "
+                          f"{exc}") from None
+    needs = ("act", "reset") if group != "games" else ("reset", "step", "possible_agents")
+    missing = [m for m in needs if not hasattr(obj, m)]
+    if missing:
+        interface = {"operators": "coop_sa.agents.OperatorPolicy",
+                     "arbiters": "coop_sa.agents.Arbiter",
+                     "games": "a PettingZoo AEC env"}[group]
+        raise PluginError(f"{group[:-1]} {name!r} built {type(obj).__name__}, which does not "
+                          f"fit {interface} (missing {', '.join(missing)})")
+    return obj
+
+
+def confidence(values: list[float]) -> tuple[float, float]:
+    """Mean and the half-width of its 95% Student-t interval (0 for one value)."""
+    from scipy import stats
+
+    x = np.asarray(values, dtype=np.float64)
+    mean = float(x.mean())
+    if len(x) < 2:
+        return mean, 0.0
+    half = float(stats.t.ppf(0.975, len(x) - 1) * x.std(ddof=1) / math.sqrt(len(x)))
+    return mean, half
+
+
+def run(args) -> int:
+    from tqdm import tqdm
+
+    from coop_sa.episode import run_episode
+
+    if args.games < 1:
+        raise ParameterError(f"--games must be >= 1, got {args.games}")
+    game_kwargs = {k: _value(v) for k, v in _pairs(args.game_arg, "--game-arg")}
+    if args.level:
+        game_kwargs["level"] = args.level
+    if args.render:
+        game_kwargs["render_mode"] = "rgb_array"
+    env = build("games", args.game, game_kwargs)
+    agents = list(env.possible_agents)
+    choices: dict[str, list[str]] = {}
+    for alias, agent in ALIASES.items():
+        value = getattr(args, alias)
+        if value:
+            choices[agent] = [v.strip() for v in value.split(",") if v.strip()]
+    for agent, name in _pairs(args.op, "--op"):
+        choices[agent] = [v.strip() for v in name.split(",") if v.strip()]
+    unknown_agents = sorted(set(choices) - set(agents[1:]))
+    if unknown_agents:
+        raise ParameterError(f"game {args.game!r} has no operator agent "
+                             f"{', '.join(unknown_agents)}; its operators are "
+                             f"{', '.join(agents[1:])}")
+    missing = [a for a in agents[1:] if a not in choices]
+    if missing:
+        raise ParameterError(f"no operator for {', '.join(missing)} (use --op AGENT=NAME"
+                             + (" or --known/--unknown" if set(missing) & set(ALIASES.values())
+                                else "") + ")")
+    op_kwargs: dict[str, dict[str, Any]] = {a: {} for a in agents[1:]}
+    for key, value in _pairs(args.op_arg, "--op-arg"):
+        agent, dot, arg = key.partition(".")
+        if not dot or agent not in op_kwargs:
+            raise ParameterError(f"--op-arg {key!r}: expected AGENT.KEY with AGENT one of "
+                                 f"{', '.join(agents[1:])}")
+        op_kwargs[agent][arg] = _value(value)
+    pools = {a: {n: build("operators", n, op_kwargs[a]) for n in choices[a]}
+             for a in agents[1:]}
+    arbiter = build("arbiters", args.arbiter, {})
+    draw = np.random.default_rng(np.random.SeedSequence([args.seed, 7919]))
+    totals: list[float] = []
+    frames: list[np.ndarray] = []
+    by_identity: dict[str, list[float]] = {}
+    bar = tqdm(range(args.games), desc=f"play {args.game}", unit="game", file=sys.stderr,
+               disable=True if args.no_progress else None)
+    for i in bar:
+        seed = args.seed + i
+        operators, players = {}, {}
+        for agent in agents[1:]:
+            names = choices[agent]
+            players[agent] = names[int(draw.integers(len(names)))] if len(names) > 1 \
+                else names[0]
+            operators[agent] = pools[agent][players[agent]]
+        options: dict[str, Any] = {"players": players}
+        if "unknown_0" in operators:
+            options["unknown_identity"] = getattr(operators["unknown_0"], "profile", None) \
+                or players["unknown_0"]
+        on_step = None
+        if args.render and i == 0:
+            def on_step(step, e):
+                if not frames or step.agent != agents[0]:  # the start, then every move
+                    frames.append(e.render())
+        result = run_episode(env, arbiter, operators, seed=seed, on_step=on_step,
+                             options=options)
+        totals.append(result.total_reward)
+        key = ",".join(f"{a}={players[a]}" for a in agents[1:])
+        by_identity.setdefault(key, []).append(result.total_reward)
+    env.close()
+    if args.render and frames:
+        from PIL import Image
+
+        images = [Image.fromarray(f) for f in frames if f is not None]
+        images[0].save(args.render, save_all=True, append_images=images[1:], duration=800,
+                       loop=0)
+    mean, half = confidence(totals)
+    reward_name = getattr(env.unwrapped, "metadata", {}).get("reward_name", "reward")
+    summary = {"game": args.game, "arbiter": args.arbiter, "operators": choices,
+               "games": len(totals), "seed": args.seed, "mean_reward": mean,
+               f"mean_{reward_name}": mean, "ci95": half, "ci95_low": mean - half,
+               "ci95_high": mean + half, "rewards": totals,
+               "by_players": {k: {"games": len(v), "mean": confidence(v)[0],
+                                  "ci95": confidence(v)[1]} for k, v in by_identity.items()}}
+    if args.json:
+        print(json.dumps(summary))
+    else:
+        print(f"{args.game}: arbiter {args.arbiter}, "
+              + ", ".join(f"{a}={'|'.join(n)}" for a, n in choices.items())
+              + f", {len(totals)} games from seed {args.seed}")
+        print(f"mean {reward_name} {mean:.3f} ± {half:.3f} (95% CI "
+              f"[{mean - half:.3f}, {mean + half:.3f}])")
+        if len(by_identity) > 1:
+            for k, v in sorted(by_identity.items()):
+                m, h = confidence(v)
+                print(f"  {k}: {m:.3f} ± {h:.3f} over {len(v)} games")
+        if args.render:
+            print(f"wrote {args.render} ({len(frames)} frames)")
+    return 0

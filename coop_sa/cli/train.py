@@ -1,0 +1,58 @@
+"""``coop-sa train angry-birds``: fit the learned Angry Birds player and save its weights."""
+
+from __future__ import annotations
+
+import json
+import sys
+
+from coop_sa.errors import ParameterError
+
+
+def register(sub) -> None:
+    p = sub.add_parser(
+        "train", help="train a learned player (angry-birds)",
+        description="Simulate candidate shots in procedurally generated Angry Birds levels "
+                    "(with launch noise), fit the learned player's shot scorer on the pigs "
+                    "they kill, and save the weights (needs torch: coop-sa[learn]). See "
+                    "docs/angry_birds.md.")
+    p.add_argument("game", help="the game whose player to train (angry-birds)")
+    p.add_argument("--levels", type=int, default=120,
+                   help="generated levels to collect shots in (default: 120)")
+    p.add_argument("--per-state", type=int, default=8,
+                   help="candidate shots simulated per game state (default: 8)")
+    p.add_argument("--epochs", type=int, default=200,
+                   help="training epochs; the one with the lowest validation error is kept "
+                        "(default: 200)")
+    p.add_argument("--hidden", type=int, default=64, help="hidden units per layer (64)")
+    p.add_argument("--lr", type=float, default=1e-3, help="Adam learning rate (1e-3)")
+    p.add_argument("--seed", type=int, default=0, help="seed of levels, noise, init (0)")
+    p.add_argument("--out", default=None,
+                   help="weights file (default: the shipped operators/angry_birds_learned.pt)")
+    p.add_argument("--data", default=None, metavar="FILE.npz",
+                   help="collected shots: reused if FILE exists, else written after collecting")
+    p.add_argument("--json", action="store_true", help="print the training summary as JSON")
+    p.set_defaults(func=run)
+
+
+def run(args) -> int:
+    if args.game != "angry-birds":
+        raise ParameterError(f"no trainer for game {args.game!r}; trainable: angry-birds")
+    from operators.angry_birds_learned import WEIGHTS, train
+
+    def progress(done: int, total: int) -> None:
+        if sys.stderr.isatty():
+            print(f"\rcollecting: level {done}/{total}", end="", file=sys.stderr, flush=True)
+
+    out = args.out or WEIGHTS
+    meta = train(levels=args.levels, seed=args.seed, per_state=args.per_state,
+                 epochs=args.epochs, hidden=args.hidden, lr=args.lr, out=out,
+                 progress=progress, data=args.data)
+    if sys.stderr.isatty():
+        print(file=sys.stderr)
+    if args.json:
+        print(json.dumps({"out": str(out), **meta}))
+    else:
+        print(f"trained on {meta['samples']} simulated shots from {meta['levels']} levels in "
+              f"{meta['seconds']:.0f} s; validation MSE {meta['val_mse']:.3f} (constant "
+              f"predictor {meta['val_mse_constant']:.3f}); wrote {out}")
+    return 0

@@ -1,0 +1,1 @@
+"""An example third-party coop-sa operator: an Angry Birds player in its own package."""

@@ -1,0 +1,312 @@
+"""Angry Birds levels: a Science-Birds-style XML format, a tolerant parser and validation.
+
+The format follows the AIBIRDS level-generation platform (Science Birds)::
+
+    <Level width="2">
+      <Camera x="0" y="2" minWidth="20" maxWidth="30"/>
+      <Birds> <Bird type="BirdRed"/> ... </Birds>
+      <Slingshot x="-8" y="-2.5"/>
+      <GameObjects>
+        <Block type="RectMedium" material="wood" x="5.3" y="-3.28" rotation="90"/>
+        <Pig type="BasicSmall" x="5.3" y="-2.5" rotation="0"/>
+        <TNT x="4" y="-3.1" rotation="0"/>
+        <Platform type="Platform" x="2" y="1" scaleX="3" scaleY="1"/>
+      </GameObjects>
+    </Level>
+
+Science Birds files often leave ``<Camera ...>`` and ``<Slingshot ...>`` unclosed and declare
+``utf-16`` while being UTF-8; the parser accepts both. Coordinates are world units with y up;
+the ground is at ``GROUND_Y``. Every error names the file, the line and the element.
+"""
+
+from __future__ import annotations
+
+import re
+import xml.parsers.expat
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from coop_sa.errors import CoopSAError
+
+GROUND_Y = -3.5
+X_MIN, X_MAX = -15.0, 25.0
+Y_MAX = 25.0
+
+
+class LevelError(CoopSAError):
+    """A level file is malformed or physically impossible."""
+
+
+@dataclass(frozen=True)
+class Material:
+    density: float
+    strength: float  # health of a block of the reference area
+    friction: float
+    elasticity: float
+
+
+MATERIALS: dict[str, Material] = {
+    "ice": Material(density=0.9, strength=0.9, friction=0.3, elasticity=0.1),
+    "wood": Material(density=1.2, strength=2.0, friction=0.7, elasticity=0.1),
+    "stone": Material(density=3.0, strength=5.0, friction=0.9, elasticity=0.05),
+}
+MATERIAL_NAMES = tuple(MATERIALS)
+
+# Block type -> (shape kind, width, height) in world units (Science Birds sizes).
+BLOCK_TYPES: dict[str, tuple[str, float, float]] = {
+    "SquareHole": ("rect", 0.84, 0.84),
+    "RectFat": ("rect", 0.85, 0.43),
+    "SquareSmall": ("rect", 0.43, 0.43),
+    "SquareTiny": ("rect", 0.22, 0.22),
+    "RectTiny": ("rect", 0.43, 0.22),
+    "RectSmall": ("rect", 0.85, 0.22),
+    "RectMedium": ("rect", 1.68, 0.22),
+    "RectBig": ("rect", 2.06, 0.22),
+    "TriangleHole": ("triangle", 0.82, 0.82),
+    "Triangle": ("triangle", 0.82, 0.82),
+    "Circle": ("circle", 0.8, 0.8),
+    "CircleSmall": ("circle", 0.45, 0.45),
+}
+BLOCK_TYPE_NAMES = tuple(BLOCK_TYPES)
+
+# Pig type -> radius.
+PIG_TYPES: dict[str, float] = {"BasicSmall": 0.23, "BasicMedium": 0.3, "BasicBig": 0.4}
+PIG_TYPE_NAMES = tuple(PIG_TYPES)
+BIRD_TYPES = ("BirdRed", "BirdBlue", "BirdYellow", "BirdBlack", "BirdWhite")
+TNT_SIZE = 0.55
+PLATFORM_UNIT = 0.62  # a Platform of scale 1 is a 0.62 x 0.62 square
+
+
+@dataclass(frozen=True)
+class Block:
+    type: str
+    material: str
+    x: float
+    y: float
+    rotation: float = 0.0  # degrees
+    line: int = 0
+
+
+@dataclass(frozen=True)
+class Pig:
+    type: str
+    x: float
+    y: float
+    rotation: float = 0.0
+    line: int = 0
+
+
+@dataclass(frozen=True)
+class Tnt:
+    x: float
+    y: float
+    rotation: float = 0.0
+    line: int = 0
+
+
+@dataclass(frozen=True)
+class Platform:
+    x: float
+    y: float
+    width: float
+    height: float
+    rotation: float = 0.0
+    line: int = 0
+
+
+@dataclass
+class Level:
+    name: str
+    birds: list[str]
+    slingshot: tuple[float, float] = (-8.0, -2.5)
+    blocks: list[Block] = field(default_factory=list)
+    pigs: list[Pig] = field(default_factory=list)
+    tnt: list[Tnt] = field(default_factory=list)
+    platforms: list[Platform] = field(default_factory=list)
+    source: str = "<string>"
+
+
+# Science Birds leaves these open; close them so that expat accepts the file.
+_UNCLOSED = re.compile(r"<(Camera|Slingshot)\b([^>]*?)(?<!/)>(?!\s*</\1>)", re.IGNORECASE)
+_DECL = re.compile(r"^\s*<\?xml[^>]*\?>", re.IGNORECASE)
+
+
+def _attr(attrs: dict[str, str], name: str, where: str, default: float | None = None) -> float:
+    lower = {k.lower(): v for k, v in attrs.items()}
+    if name.lower() not in lower:
+        if default is None:
+            raise LevelError(f"{where}: missing attribute {name!r}")
+        return default
+    text = lower[name.lower()]
+    try:
+        value = float(text)
+    except ValueError:
+        raise LevelError(f"{where}: attribute {name}={text!r} is not a number") from None
+    if value != value or value in (float("inf"), float("-inf")):
+        raise LevelError(f"{where}: attribute {name}={text!r} is not finite")
+    return value
+
+
+def _name(attrs: dict[str, str], name: str, default: str = "") -> str:
+    lower = {k.lower(): v for k, v in attrs.items()}
+    return lower.get(name.lower(), default).strip()
+
+
+def _canon(value: str, known: tuple[str, ...]) -> str | None:
+    """Case-insensitive match of ``value`` against ``known`` names."""
+    for k in known:
+        if k.lower() == value.lower():
+            return k
+    return None
+
+
+def parse_level(text: str, source: str = "<string>", name: str | None = None) -> Level:
+    """Parse and validate a level; a LevelError names the file, line and element."""
+    text = _DECL.sub("", text, count=1)
+    text = _UNCLOSED.sub(lambda m: f"<{m.group(1)}{m.group(2)}/>", text)
+    elements: list[tuple[str, dict[str, str], int, tuple[str, ...]]] = []
+    stack: list[str] = []
+    parser = xml.parsers.expat.ParserCreate()
+
+    def start(tag: str, attrs: dict[str, str]) -> None:
+        elements.append((tag, attrs, parser.CurrentLineNumber, tuple(stack)))
+        stack.append(tag)
+
+    def end(tag: str) -> None:
+        stack.pop()
+
+    parser.StartElementHandler = start
+    parser.EndElementHandler = end
+    try:
+        parser.Parse(text, True)
+    except xml.parsers.expat.ExpatError as exc:
+        raise LevelError(f"{source}:{exc.lineno}: malformed XML: "
+                         f"{xml.parsers.expat.ErrorString(exc.code)}") from None
+    if not elements or elements[0][0].lower() != "level":
+        raise LevelError(f"{source}:1: the root element must be <Level>")
+    level = Level(name=name or Path(source).stem, birds=[], source=source)
+    seen_birds = seen_sling = False
+    for tag, attrs, line, _parents in elements[1:]:
+        where = f"{source}:{line}: <{tag}>"
+        low = tag.lower()
+        if low == "birds":
+            seen_birds = True
+        elif low == "bird":
+            kind = _canon(_name(attrs, "type", "BirdRed"), BIRD_TYPES)
+            if kind is None:
+                raise LevelError(f"{where}: unknown bird type {_name(attrs, 'type')!r}; "
+                                 f"known: {', '.join(BIRD_TYPES)}")
+            level.birds.append(kind)
+        elif low == "slingshot":
+            seen_sling = True
+            level.slingshot = (_attr(attrs, "x", where), _attr(attrs, "y", where))
+        elif low == "block":
+            kind = _canon(_name(attrs, "type"), BLOCK_TYPE_NAMES)
+            if kind is None:
+                raise LevelError(f"{where}: unknown block type {_name(attrs, 'type')!r}; "
+                                 f"known: {', '.join(BLOCK_TYPE_NAMES)}")
+            material = _canon(_name(attrs, "material"), MATERIAL_NAMES)
+            if material is None:
+                raise LevelError(f"{where}: unknown material {_name(attrs, 'material')!r}; "
+                                 f"known: {', '.join(MATERIAL_NAMES)}")
+            level.blocks.append(Block(kind, material, _attr(attrs, "x", where),
+                                      _attr(attrs, "y", where),
+                                      _attr(attrs, "rotation", where, 0.0), line))
+        elif low == "pig":
+            kind = _canon(_name(attrs, "type", "BasicSmall"), PIG_TYPE_NAMES)
+            if kind is None:
+                raise LevelError(f"{where}: unknown pig type {_name(attrs, 'type')!r}; "
+                                 f"known: {', '.join(PIG_TYPE_NAMES)}")
+            level.pigs.append(Pig(kind, _attr(attrs, "x", where), _attr(attrs, "y", where),
+                                  _attr(attrs, "rotation", where, 0.0), line))
+        elif low == "tnt":
+            level.tnt.append(Tnt(_attr(attrs, "x", where), _attr(attrs, "y", where),
+                                 _attr(attrs, "rotation", where, 0.0), line))
+        elif low == "platform":
+            sx = _attr(attrs, "scaleX", where, 1.0)
+            sy = _attr(attrs, "scaleY", where, 1.0)
+            if sx <= 0 or sy <= 0:
+                raise LevelError(f"{where}: scaleX and scaleY must be > 0")
+            level.platforms.append(Platform(_attr(attrs, "x", where), _attr(attrs, "y", where),
+                                            sx * PLATFORM_UNIT, sy * PLATFORM_UNIT,
+                                            _attr(attrs, "rotation", where, 0.0), line))
+        # Camera, GameObjects, Score and unknown decorations are accepted and ignored.
+    if not seen_birds or not level.birds:
+        raise LevelError(f"{source}: the level has no birds (add <Birds><Bird type=\"BirdRed\"/>"
+                         f"</Birds>)")
+    if not seen_sling:
+        level.slingshot = (-8.0, -2.5)
+    validate(level)
+    return level
+
+
+def validate(level: Level) -> None:
+    """Check what the physics needs: pigs inside the world and no overlap at rest."""
+    src = level.source
+    if not level.pigs:
+        raise LevelError(f"{src}: the level has no pigs")
+    sx, sy = level.slingshot
+    if not (X_MIN <= sx <= X_MAX and GROUND_Y <= sy <= Y_MAX):
+        raise LevelError(f"{src}: <Slingshot> at ({sx}, {sy}) is outside the world "
+                         f"x in [{X_MIN}, {X_MAX}], y in [{GROUND_Y}, {Y_MAX}]")
+    for pig in level.pigs:
+        r = PIG_TYPES[pig.type]
+        if not (X_MIN + r <= pig.x <= X_MAX - r and GROUND_Y + r - 0.02 <= pig.y <= Y_MAX):
+            raise LevelError(f"{src}:{pig.line}: <Pig> at ({pig.x}, {pig.y}) is outside the "
+                             f"world x in [{X_MIN}, {X_MAX}], y in [{GROUND_Y}, {Y_MAX}]")
+    for block in level.blocks:
+        if not (X_MIN <= block.x <= X_MAX and GROUND_Y <= block.y <= Y_MAX):
+            raise LevelError(f"{src}:{block.line}: <Block> at ({block.x}, {block.y}) is "
+                             f"outside the world")
+    from games.angry_birds.physics import find_overlaps  # needs pymunk shapes
+
+    overlap = find_overlaps(level)
+    if overlap is not None:
+        (tag_a, line_a), (tag_b, line_b), depth = overlap
+        raise LevelError(f"{src}:{line_a}: <{tag_a}> overlaps <{tag_b}> of line {line_b} "
+                         f"by {depth:.3f} at rest")
+
+
+def load_level(path: str | Path) -> Level:
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8-sig")
+    except OSError as exc:
+        raise LevelError(f"cannot read level file {path}: {exc.strerror}") from None
+    except UnicodeDecodeError:
+        text = path.read_bytes().decode("utf-16")
+    return parse_level(text, source=str(path), name=path.stem)
+
+
+def dumps_level(level: Level) -> str:
+    """The level as Science-Birds-style XML (parse_level reads it back)."""
+    out = ['<?xml version="1.0" encoding="utf-8"?>', '<Level width="2">',
+           '  <Camera x="0" y="2" minWidth="20" maxWidth="30"/>', "  <Birds>"]
+    out += [f'    <Bird type="{b}"/>' for b in level.birds]
+    out += ["  </Birds>", f'  <Slingshot x="{level.slingshot[0]:g}" y="{level.slingshot[1]:g}"/>',
+            "  <GameObjects>"]
+    for b in level.blocks:
+        out.append(f'    <Block type="{b.type}" material="{b.material}" x="{b.x:.4f}" '
+                   f'y="{b.y:.4f}" rotation="{b.rotation:g}"/>')
+    for p in level.pigs:
+        out.append(f'    <Pig type="{p.type}" material="" x="{p.x:.4f}" y="{p.y:.4f}" '
+                   f'rotation="{p.rotation:g}"/>')
+    for t in level.tnt:
+        out.append(f'    <TNT type="" x="{t.x:.4f}" y="{t.y:.4f}" rotation="{t.rotation:g}"/>')
+    for p in level.platforms:
+        out.append(f'    <Platform type="Platform" x="{p.x:.4f}" y="{p.y:.4f}" '
+                   f'scaleX="{p.width / PLATFORM_UNIT:.4f}" scaleY="{p.height / PLATFORM_UNIT:.4f}"'
+                   f' rotation="{p.rotation:g}"/>')
+    out += ["  </GameObjects>", "</Level>", ""]
+    return "\n".join(out)
+
+
+LEVEL_DIR = Path(__file__).parent / "levels"
+
+
+def shipped_level_paths() -> list[Path]:
+    return sorted(LEVEL_DIR.glob("*.xml"))
+
+
+def shipped_levels() -> list[Level]:
+    return [load_level(p) for p in shipped_level_paths()]
