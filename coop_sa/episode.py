@@ -2,8 +2,12 @@
 
 A coop-sa game is a PettingZoo AEC environment whose first agent (``arbiter_0``) picks, each
 round, which operator acts next, and whose unwrapped env has ``abstract_state() -> str``: the
-observable state the arbiter plans on (the label of the MOMDP's observable state). This
-runner knows no particular game; ``play``, tournaments and the recorder all go through it.
+observable state the arbiter plans on (the label of the MOMDP's observable state). Optional:
+``episode_info() -> dict`` (results, true profiles) and ``current_profiles() -> {operator:
+profile}`` (the true, possibly hidden profiles now; recorded, and read by oracles). An
+arbiter with an ``attach(env)`` method is handed the env after each reset (privileged: an
+oracle). This runner knows no particular game; ``play``, tournaments and the recorder all go
+through it.
 """
 
 from __future__ import annotations
@@ -65,6 +69,9 @@ def run_episode(env, arbiter: Arbiter, operators: dict[str, OperatorPolicy], see
     if missing:
         raise ValueError(f"no policy for agents {missing}")
     rngs = policy_rngs(seed, agents)
+    attach = getattr(arbiter, "attach", None)
+    if attach is not None:  # a privileged arbiter (an oracle) may read the true profiles
+        attach(env)
     arbiter.reset(rngs[ARBITER], len(agents) - 1)
     for name in agents[1:]:
         operators[name].reset(rngs[name])

@@ -25,7 +25,8 @@ class SASystem:
     """Operators over a shared environment MC state space, with rewards and an ending.
 
     ``enter_reward[s']`` is paid on entering s' (the simple example's failure states);
-    ``action_reward[s, i]`` is R(s, a_i), paid when operator i acts in s.
+    ``action_reward[s, i]`` is R(s, a_i), paid when operator i acts in s;
+    ``transition_reward[s, s']`` is paid on the move s -> s' (Angry Birds: pigs killed).
     """
 
     env_states: tuple[str, ...]
@@ -34,6 +35,7 @@ class SASystem:
     terminal: np.ndarray
     enter_reward: np.ndarray | None = None
     action_reward: np.ndarray | None = None
+    transition_reward: np.ndarray | None = None
     discount: float = 1.0
     horizon: int | None = None
     name: str = "sa-system"
@@ -56,6 +58,10 @@ class SASystem:
                              else np.asarray(self.enter_reward, dtype=float))
         self.action_reward = (np.zeros((n, len(self.operators))) if self.action_reward is None
                               else np.asarray(self.action_reward, dtype=float))
+        self.transition_reward = (np.zeros((n, n)) if self.transition_reward is None
+                                  else np.asarray(self.transition_reward, dtype=float))
+        if self.transition_reward.shape != (n, n):
+            raise SpecError("transition_reward needs shape (environment states, states)")
         if self.enter_reward.shape != (n,):
             raise SpecError("enter_reward needs one entry per environment state")
         if self.action_reward.shape != (n, len(self.operators)):
@@ -119,7 +125,8 @@ class SASystem:
                                 nx.append(x2)
                                 nh.append(h2)
                                 pr.append(p)
-                                rw.append(self.action_reward[s, a] + self.enter_reward[s2])
+                                rw.append(self.action_reward[s, a] + self.enter_reward[s2]
+                                          + self.transition_reward[s, s2])
                         ptr.append(len(nx))
         if len(vis_combos) == 1:
             obs_labels = self.env_states
@@ -164,7 +171,8 @@ class SASystem:
                                      initial=np.ones(1), hidden=False))
         return SASystem(env_states=self.env_states, initial_env=self.initial_env, operators=ops,
                         terminal=self.terminal, enter_reward=self.enter_reward,
-                        action_reward=self.action_reward, discount=self.discount,
+                        action_reward=self.action_reward,
+                        transition_reward=self.transition_reward, discount=self.discount,
                         horizon=self.horizon, name=f"{self.name}[merged]", meta=dict(self.meta))
 
     def to_mdp(self) -> TabularMOMDP:

@@ -22,7 +22,7 @@ from coop_sa.sa_system import SASystem
 
 _TOP_KEYS = {"system", "rewards", "operators", "meta"}
 _SYSTEM_KEYS = {"name", "states", "initial", "terminal", "discount", "horizon"}
-_REWARD_KEYS = {"enter", "action"}
+_REWARD_KEYS = {"enter", "action", "transition"}
 _OPERATOR_KEYS = {"hidden", "profiles", "initial", "performance", "active", "dormant"}
 
 
@@ -191,9 +191,20 @@ def parse_spec(data: dict, source: str = "spec") -> SASystem:
                 action[states.index(sname), names.index(opname)] += value
             else:
                 raise SpecError(f"{source}: [rewards.action.{opname}] unknown state {sname!r}")
+    move = np.zeros((len(states), len(states)))
+    for sname, row in _table(rewards.get("transition", {}), "[rewards.transition]").items():
+        if sname not in states:
+            raise SpecError(f"{source}: [rewards.transition] unknown state {sname!r}")
+        for s2, r in _table(row, f"[rewards.transition] {sname!r}").items():
+            if s2 not in states:
+                raise SpecError(f"{source}: [rewards.transition] {sname!r} -> unknown state "
+                                f"{s2!r}")
+            move[states.index(sname), states.index(s2)] = _number(
+                r, f"[rewards.transition] {sname!r} -> {s2!r}")
     return SASystem(env_states=tuple(states), initial_env=states.index(initial),
                     operators=operators, terminal=terminal, enter_reward=enter,
-                    action_reward=action, discount=discount, horizon=horizon,
+                    action_reward=action, transition_reward=move, discount=discount,
+                    horizon=horizon,
                     name=str(system.get("name", source)), meta=dict(data.get("meta", {})))
 
 
@@ -257,6 +268,10 @@ def dumps_spec(system: SASystem, header: str | None = None) -> str:
     enter = _sparse(system.enter_reward, st)
     if enter:
         out += ["", "[rewards.enter]"] + [f"{_k(k)} = {_v(v)}" for k, v in enter.items()]
+    moves = [(s, _sparse(system.transition_reward[s], st)) for s in range(len(st))
+             if system.transition_reward[s].any()]
+    if moves:
+        out += ["", "[rewards.transition]"] + [f"{_k(st[s])} = {_v(row)}" for s, row in moves]
     for i, op in enumerate(system.operators):
         col = system.action_reward[:, i]
         if np.any(col):

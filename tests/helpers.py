@@ -49,4 +49,5 @@ def random_system(rng: np.random.Generator, n_env: int = 3, profiles=(2, 1, 2),
     return SASystem(env_states=tuple(f"e{s}" for s in range(n_env)), initial_env=0,
                     operators=ops, terminal=np.zeros(n_env, dtype=bool),
                     enter_reward=rng.normal(size=n_env),
-                    action_reward=rng.normal(size=(n_env, len(ops))), discount=0.9, horizon=3)
+                    action_reward=rng.normal(size=(n_env, len(ops))),
+                    transition_reward=rng.normal(size=(n_env, n_env)), discount=0.9, horizon=3)

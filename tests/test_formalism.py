@@ -57,7 +57,7 @@ def test_composition_matches_explicit_product(seed, hidden):
             x, h = split(s, prof)
             x2, h2 = split(s2, prof2)
             assert T[a, x, h, x2, h2] == pytest.approx(p, abs=1e-12)
-    # reward: R(s, a) plus the reward of entering s'
+    # reward: R(s, a) plus the reward of the move s -> s' plus the reward of entering s'
     for k in range(model.n_actions * model.n_obs * model.n_hidden):
         a = k // (model.n_obs * model.n_hidden)
         x = (k // model.n_hidden) % model.n_obs
@@ -65,7 +65,8 @@ def test_composition_matches_explicit_product(seed, hidden):
         for j in range(model.ptr[k], model.ptr[k + 1]):
             s2 = model.next_x[j] // len(vis_combos)
             assert model.reward[j] == pytest.approx(
-                system.action_reward[s, a] + system.enter_reward[s2])
+                system.action_reward[s, a] + system.transition_reward[s, s2]
+                + system.enter_reward[s2])
 
 
 def test_simple_example_equations_3_and_4():

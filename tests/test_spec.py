@@ -38,6 +38,8 @@ def test_round_trip_with_profile_dynamics(seed):
     again = parse_spec(tomllib.loads(dumps_spec(system)))
     np.testing.assert_allclose(system.to_momdp().dense_transition(),
                                again.to_momdp().dense_transition(), atol=1e-14)
+    np.testing.assert_allclose(system.to_momdp().expected_reward(),
+                               again.to_momdp().expected_reward(), atol=1e-14)
     assert again.horizon == system.horizon and again.discount == system.discount
 
 
