@@ -197,6 +197,7 @@ class Estimate:
         return SASystem(env_states=template.env_states, initial_env=template.initial_env,
                         operators=ops, terminal=template.terminal,
                         enter_reward=template.enter_reward, action_reward=template.action_reward,
+                        transition_reward=template.transition_reward,
                         discount=template.discount, horizon=template.horizon,
                         name=f"{template.name}[estimated]",
                         meta={**template.meta, "estimate": self.meta()})
