@@ -9,6 +9,64 @@ BUILTINS: dict[str, dict[str, str]] = {
     "arbiters": {},
 }
 
+# The model game: plays any SASystem (spec file) by sampling its own chains.
+BUILTINS["games"]["model"] = "games.model_game:ModelGame"
+BUILTINS["operators"]["model-operator"] = "games.model_game:ModelOperator"
+
+# Angry Birds (games/angry_birds, operators/angry_birds*.py) and the model-free arbiters.
+BUILTINS["games"]["angry-birds"] = "games.angry_birds.env:env"
+BUILTINS["operators"].update({
+    "known": "operators.angry_birds:KnownPlayer",
+    "random": "operators.angry_birds:RandomPlayer",
+    "greedy": "operators.angry_birds:GreedyPlayer",
+    "learned": "operators.angry_birds_learned:LearnedPlayer",
+})
+BUILTINS["arbiters"].update({
+    "always-known": "coop_sa.builtins:always_first",
+    "always-unknown": "coop_sa.builtins:always_second",
+    "alternate": "coop_sa.arbiters:AlternateArbiter",
+    "random": "coop_sa.arbiters:RandomArbiter",
+})
+# Generic model-based arbiters for any game described by a model spec (spec=PATH).
+BUILTINS["arbiters"].update({
+    "pomcp": "planners.model_arbiters:POMCPArbiter",
+    "mdp-vi": "planners.model_arbiters:MDPVIArbiter",
+    "exact": "planners.model_arbiters:ExactArbiter",
+    "oracle": "planners.model_arbiters:OracleArbiter",
+})
+
+
+# UAV surveillance (games/uav.py, operators/uav.py, planners/arbiters.py).
+BUILTINS["games"]["uav"] = "games.uav:raw_env"
+BUILTINS["operators"].update({
+    "uav-human": "operators.uav:UAVHuman",
+    "uav-auto": "operators.uav:UAVAuto",
+})
+BUILTINS["arbiters"].update({
+    "uav-pomcp": "planners.arbiters:POMCPArbiter",
+    "uav-mdp-vi": "planners.arbiters:MDPVIArbiter",
+    "uav-oracle": "planners.arbiters:OracleArbiter",
+    "uav-exact": "planners.arbiters:ExactArbiter",
+    "uav-momdp-dp": "planners.arbiters:BeliefDPArbiter",
+    "uav-always-human": "planners.arbiters:always_human",
+    "uav-always-auto": "planners.arbiters:always_auto",
+    "uav-random": "planners.arbiters:random_arbiter",
+})
+
+def always_first():
+    """Always the first operator (the known player in Angry Birds)."""
+    from coop_sa.arbiters import AlwaysArbiter
+
+    return AlwaysArbiter(0)
+
+
+def always_second():
+    """Always the second operator (the unknown player in Angry Birds)."""
+    from coop_sa.arbiters import AlwaysArbiter
+
+    return AlwaysArbiter(1)
+
+
 for _group, _entries in BUILTINS.items():
     for _name, _target in _entries.items():
         register_builtin(_group, _name, _target)

@@ -12,7 +12,8 @@ import sys
 from coop_sa.errors import CoopSAError
 
 # Modules under coop_sa.cli that define ``register(subparsers)``; each adds its commands.
-COMMAND_MODULES = ["spec", "solve", "policy"]
+COMMAND_MODULES = ["spec", "solve", "policy", "tournament", "logs", "replay", "play", "train",
+                   "reproduce"]
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -1,0 +1,276 @@
+"""UAV surveillance (paper 5.1, after Feng et al. 2016) as a PettingZoo AEC game.
+
+Agents: ``arbiter_0`` (action 0 = the human controls the next step, 1 = the autonomy),
+``human_0`` and ``auto_0`` (actions 0-3 = move N/E/S/W, 4 = photo attempt at an
+unphotographed waypoint; illegal actions are masked out and rejected). Each round the arbiter
+acts, then only the chosen operator. A move costs ``move_cost`` (60) petrol, a photo attempt
+``photo_cost`` (20); the team reward is minus the petrol. The episode terminates when every
+waypoint has a good photo and is truncated after ``max_steps`` (500) operator steps.
+
+The world draws every outcome from the generator that ``reset(seed=)`` seeds, indexed so that
+arbiters making the same choices see the same outcomes (common random numbers): the k-th
+human-controlled step's fatigue draw, the j-th autonomy step's recovery draw, and the m-th
+photo attempt at waypoint i (a photo is good iff its uniform is below the operator's
+good-photo probability). ``abstract_state()`` is the label of the UAV SA-MOMDP's observable
+state (``games.uav_model``); ``true_fatigue()`` is the privileged truth for an oracle.
+"""
+
+from __future__ import annotations
+
+import gymnasium
+import numpy as np
+from gymnasium import spaces
+from pettingzoo import AECEnv
+from pettingzoo.utils import wrappers
+
+from coop_sa.errors import ParameterError
+from games.uav_map import FREE, MOVES, NOFLY
+from games.uav_model import AUTO, HUMAN, UAVParams, state_label
+from operators.uav import ACTION_NAMES, FATIGUE_LABELS, FATIGUED, NORMAL, PHOTO
+
+ARBITER = "arbiter_0"
+OPERATORS = ("human_0", "auto_0")
+CELL_PX = 32
+
+
+def env(**kwargs) -> AECEnv:
+    """The UAV game with PettingZoo's standard wrappers (bounds and order checks)."""
+    e = raw_env(**kwargs)
+    e = wrappers.AssertOutOfBoundsWrapper(e)
+    return wrappers.OrderEnforcingWrapper(e)
+
+
+class raw_env(AECEnv):
+    metadata = {"render_modes": ["ansi", "rgb_array"], "name": "uav_v0",
+                "is_parallelizable": False, "render_fps": 4}
+
+    def __init__(self, render_mode: str | None = None, **params):
+        super().__init__()
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise ParameterError(f"render_mode must be one of {self.metadata['render_modes']}, "
+                                 f"got {render_mode!r}")
+        self.render_mode = render_mode
+        self.params = UAVParams.from_kwargs(**params)
+        self.map = self.params.load_map()
+        self.human = self.params.human_skill()
+        self.auto = self.params.auto_skill()
+        self.possible_agents = [ARBITER, *OPERATORS]
+        self._labels: dict = {}
+        self._masks: dict = {}
+        n = self.map.n_waypoints
+        high = max(self.map.rows, self.map.cols)
+        # arbiter: row, col, flags, last operator (0 none, 1 human, 2 auto),
+        # last action (0 none, 1 + operator action), last photo (0 none, 1 good, 2 bad)
+        arb_high = np.array([high] * 2 + [1] * n + [2, len(ACTION_NAMES), 2], dtype=np.int64)
+        op_high = np.array([high] * 2 + [1] * n, dtype=np.int64)
+        self.observation_spaces = {
+            ARBITER: spaces.Dict({
+                "observation": spaces.Box(0, arb_high, dtype=np.int64),
+                "action_mask": spaces.Box(0, 1, shape=(2,), dtype=np.int8)}),
+            **{op: spaces.Dict({
+                "observation": spaces.Box(0, op_high, dtype=np.int64),
+                "action_mask": spaces.Box(0, 1, shape=(len(ACTION_NAMES),), dtype=np.int8)})
+               for op in OPERATORS}}
+        self.action_spaces = {ARBITER: spaces.Discrete(2),
+                              **{op: spaces.Discrete(len(ACTION_NAMES)) for op in OPERATORS}}
+        self.reset()
+
+    # spaces ------------------------------------------------------------------------------
+    def observation_space(self, agent):
+        return self.observation_spaces[agent]
+
+    def action_space(self, agent):
+        return self.action_spaces[agent]
+
+    # episode -----------------------------------------------------------------------------
+    def reset(self, seed: int | None = None, options: dict | None = None) -> None:
+        if seed is not None or not hasattr(self, "np_random"):
+            self.np_random, _ = gymnasium.utils.seeding.np_random(seed)
+        n, cap = self.map.n_waypoints, self.params.max_steps
+        rng = self.np_random
+        self._u_fatigue = rng.random(cap)        # k-th human-controlled step
+        self._u_recover = rng.random(cap)        # j-th autonomy-controlled step
+        self._u_photo = rng.random((n, cap))     # m-th attempt at waypoint i
+        self.cell = self.map.start
+        self.mask = 0
+        self.fatigue = NORMAL
+        self.steps = self.human_steps = self.auto_steps = 0
+        self.petrol = 0.0
+        self.attempts = np.zeros(n, dtype=np.int64)
+        self.fatigue_trajectory: list[int] = []  # the human's fatigue before each step
+        self.fatigued_at_step: int | None = None
+        self.fatigued_after_human_steps: int | None = None
+        self.controller: int | None = None
+        self.last_event = (0, 0, 0)
+        self.agents = self.possible_agents[:]
+        self.rewards = dict.fromkeys(self.agents, 0.0)
+        self._cumulative_rewards = dict.fromkeys(self.agents, 0.0)
+        self.terminations = dict.fromkeys(self.agents, False)
+        self.truncations = dict.fromkeys(self.agents, False)
+        self.infos = {a: {} for a in self.agents}
+        self.agent_selection = ARBITER
+
+    def _flags(self) -> tuple[int, ...]:
+        return tuple(self.mask >> i & 1 for i in range(self.map.n_waypoints))
+
+    def operator_mask(self) -> np.ndarray:
+        key = (self.cell, self.mask)
+        m = self._masks.get(key)
+        if m is None:
+            m = self._masks[key] = self._operator_mask()
+        return m.copy()
+
+    def _operator_mask(self) -> np.ndarray:
+        m = np.zeros(len(ACTION_NAMES), dtype=np.int8)
+        for move, _ in self.map.neighbours(self.cell):
+            m[move] = 1
+        w = self.map.waypoint_at(self.cell)
+        if w is not None and not self.mask >> w & 1:
+            m[PHOTO] = 1
+        return m
+
+    def observe(self, agent):
+        pos = [self.cell[0], self.cell[1], *self._flags()]
+        selected = agent == self.agent_selection and agent in self.agents and not (
+            self.terminations[agent] or self.truncations[agent])
+        if agent == ARBITER:
+            obs = np.array(pos + list(self.last_event), dtype=np.int64)
+            mask = np.array([1, 1] if selected else [0, 0], dtype=np.int8)
+        else:
+            obs = np.array(pos, dtype=np.int64)
+            mask = self.operator_mask() if selected else np.zeros(len(ACTION_NAMES), np.int8)
+        return {"observation": obs, "action_mask": mask}
+
+    def step(self, action) -> None:
+        agent = self.agent_selection
+        if self.terminations[agent] or self.truncations[agent]:
+            return self._was_dead_step(action)
+        self._cumulative_rewards[agent] = 0.0
+        self._clear_rewards()
+        if agent == ARBITER:
+            choice = int(action)
+            if choice not in (HUMAN, AUTO):
+                raise ParameterError(f"arbiter action must be 0 (human) or 1 (auto), got {action}")
+            self.controller = choice
+            self.agent_selection = OPERATORS[choice]
+            return
+        act = int(action)
+        if not 0 <= act < len(ACTION_NAMES) or not self.operator_mask()[act]:
+            legal = [ACTION_NAMES[i] for i in np.flatnonzero(self.operator_mask())]
+            raise ParameterError(f"{agent}: illegal action {action} at "
+                                 f"{self.map.cell_name(self.cell)}; legal: {legal}")
+        cost = self._apply(self.controller, act)
+        for a in self.agents:
+            self.rewards[a] = -cost
+        self._accumulate_rewards()
+        if self.mask == 2 ** self.map.n_waypoints - 1:
+            self.terminations = dict.fromkeys(self.agents, True)
+        elif self.steps >= self.params.max_steps:
+            self.truncations = dict.fromkeys(self.agents, True)
+        self.agent_selection = ARBITER
+        if self.terminations[ARBITER] or self.truncations[ARBITER]:
+            self.infos = {a: {"episode": self.episode_info()} for a in self.agents}
+
+    def _apply(self, who: int, act: int) -> float:
+        """One operator step: the move or photo, then the human's fatigue transition."""
+        self.fatigue_trajectory.append(self.fatigue)
+        good = 0
+        if act == PHOTO:
+            w = self.map.waypoint_at(self.cell)
+            m = int(self.attempts[w])
+            self.attempts[w] += 1
+            q = self.human.p_good(self.fatigue) if who == HUMAN else self.auto.p_good
+            if self._u_photo[w, m] < q:
+                self.mask |= 1 << w
+                good = 1
+            cost = self.params.photo_cost
+        else:
+            self.cell = (self.cell[0] + MOVES[act][1], self.cell[1] + MOVES[act][2])
+            cost = self.params.move_cost
+        if who == HUMAN:
+            k = self.human_steps
+            self.human_steps += 1
+            if self.fatigue == NORMAL and self._u_fatigue[k] < self.human.fatigue_rate:
+                self.fatigue = FATIGUED
+                if self.fatigued_at_step is None:
+                    self.fatigued_at_step = self.steps
+                    self.fatigued_after_human_steps = self.human_steps
+        else:
+            j = self.auto_steps
+            self.auto_steps += 1
+            if self.fatigue == FATIGUED and self._u_recover[j] < self.human.recovery:
+                self.fatigue = NORMAL
+        self.steps += 1
+        self.petrol += cost
+        self.last_event = (who + 1, act + 1, 0 if act != PHOTO else (1 if good else 2))
+        return float(cost)
+
+    # what the arbiter plans on, and what a log records -------------------------------------
+    def abstract_state(self) -> str:
+        """The UAV SA-MOMDP observable-state label, e.g. ``"W2|1000"``."""
+        key = (self.cell, self.mask)
+        label = self._labels.get(key)
+        if label is None:
+            label = self._labels[key] = state_label(self.map, self.cell, self.mask)
+        return label
+
+    def true_fatigue(self) -> int:
+        """Privileged: the human's current fatigue (0 normal, 1 fatigued), for an oracle."""
+        return self.fatigue
+
+    def hidden_label(self) -> str:
+        return FATIGUE_LABELS[self.fatigue]
+
+    def episode_info(self) -> dict:
+        return {
+            "petrol": float(self.petrol), "steps": self.steps,
+            "photos": int(self.attempts.sum()), "good_photos": int(bin(self.mask).count("1")),
+            "human_steps": self.human_steps, "auto_steps": self.auto_steps,
+            "fatigue_trajectory": "".join("NF"[f] for f in self.fatigue_trajectory),
+            "fatigued_at_step": self.fatigued_at_step,
+            "fatigued_after_human_steps": self.fatigued_after_human_steps,
+            "final_fatigue": FATIGUE_LABELS[self.fatigue],
+            "completed": self.mask == 2 ** self.map.n_waypoints - 1,
+            "n_f": self.params.n_f, "map": self.map.name,
+        }
+
+    # rendering ---------------------------------------------------------------------------
+    def _char(self, cell) -> str:
+        if cell == self.cell:
+            return "U"
+        w = self.map.waypoint_at(cell)
+        if w is not None:
+            return "*" if self.mask >> w & 1 else str(w + 1)
+        return FREE if cell in self.map.free else NOFLY
+
+    def render(self):
+        if self.render_mode is None:
+            gymnasium.logger.warn("render() called without a render_mode")
+            return None
+        if self.render_mode == "ansi":
+            grid = "\n".join("".join(self._char((r, c)) for c in range(self.map.cols))
+                             for r in range(self.map.rows))
+            return (f"{grid}\nstep {self.steps}  petrol {self.petrol:g}  "
+                    f"state {self.abstract_state()}  ('U' UAV, '*' photographed)")
+        return self._rgb()
+
+    def _rgb(self) -> np.ndarray:
+        img = np.full((self.map.rows * CELL_PX, self.map.cols * CELL_PX, 3), 255, np.uint8)
+        yy, xx = np.mgrid[0:CELL_PX, 0:CELL_PX]
+        centre = (CELL_PX - 1) / 2
+        disk = (yy - centre) ** 2 + (xx - centre) ** 2 <= (CELL_PX * 0.3) ** 2
+        for r in range(self.map.rows):
+            for c in range(self.map.cols):
+                tile = img[r * CELL_PX:(r + 1) * CELL_PX, c * CELL_PX:(c + 1) * CELL_PX]
+                w = self.map.waypoint_at((r, c))
+                if (r, c) not in self.map.free:
+                    tile[:] = (60, 60, 60)
+                elif w is not None:
+                    tile[:] = (90, 200, 90) if self.mask >> w & 1 else (90, 140, 230)
+                tile[0, :] = tile[:, 0] = (180, 180, 180)
+                if (r, c) == self.cell:
+                    tile[disk] = (220, 40, 40)
+        return img
+
+    def close(self) -> None:
+        pass
