@@ -49,12 +49,14 @@ def rollout(rng, ptr, next_x, next_h, cum, reward, terminal, X, H, A, discount, 
     and the fractional part u A - a, which is again uniform and independent of a."""
     total = 0.0
     disc = 1.0
+    full_state = rollout_cdf.shape[0] == X * H   # a table over (x, h), else over x
     for _ in range(steps):
         if use_table:
+            row = x * H + h if full_state else x
             u = rng.random()
             a = A - 1
             for b in range(A - 1):
-                if u < rollout_cdf[x, b]:
+                if u < rollout_cdf[row, b]:
                     a = b
                     break
             u = rng.random()

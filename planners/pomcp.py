@@ -242,7 +242,7 @@ class _TabularBackend:
         else:
             table = rollout if isinstance(rollout, TableRollout) else TableRollout(rollout)
             self.use_table = True
-            self.rollout_cdf = table.for_model(self.X, self.A)
+            self.rollout_cdf = table.for_model(self.X, self.A, self.H)
         self.terminal = np.ascontiguousarray(m.terminal, dtype=np.bool_)
         self.cum = K.run_cumsum(m.ptr, m.prob)
         self._alloc(INITIAL_NODES if owner.sims is None else

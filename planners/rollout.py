@@ -1,11 +1,13 @@
 """Rollout policies for POMCP: what plays beyond the search tree.
 
-A rollout policy sees only the observable state (as the arbiter would), never the hidden one.
 Three forms are accepted by ``planners.pomcp.POMCP``:
 
 * ``None`` - uniform random over actions (the default of Silver & Veness), compiled;
 * a ``TableRollout`` (or an array it accepts) - a fixed action distribution per observable
-  state of a tabular model, compiled;
+  state x of a tabular model, or (``full_state=True``) per simulated state (x, h), compiled.
+  A rollout runs on a state sampled from the belief, so a policy of the full state, such as
+  the optimal policy of the fully observed MDP (``oracle_rollout``), is as legal a rollout
+  policy as any; it makes rollout values optimistic about what is not yet known;
 * any callable ``policy(x, rng) -> action`` - run in Python (the generative path; slower).
 """
 
@@ -28,6 +30,7 @@ class TableRollout:
     a deterministic policy (one action per observable state)."""
 
     pi: np.ndarray
+    full_state: bool = False   # rows are (x, h) states, x * n_hidden + h, not x
 
     def __post_init__(self) -> None:
         pi = np.asarray(self.pi)
@@ -50,14 +53,16 @@ class TableRollout:
             raise ParameterError(f"rollout table row {bad} is not a distribution: {pi[bad]}")
         self.pi = pi
 
-    def for_model(self, n_obs: int, n_actions: int) -> np.ndarray:
-        """The cumulative table (n_obs, n_actions) the compiled rollout reads."""
+    def for_model(self, n_obs: int, n_actions: int, n_hidden: int = 1) -> np.ndarray:
+        """The cumulative table (rows, n_actions) the compiled rollout reads."""
         pi = self.pi
-        if pi.shape[0] != n_obs or pi.shape[1] > n_actions:
-            raise ParameterError(f"rollout table has shape {pi.shape}; the model has {n_obs} "
-                                 f"observable states and {n_actions} actions")
+        rows = n_obs * n_hidden if self.full_state else n_obs
+        if pi.shape[0] != rows or pi.shape[1] > n_actions:
+            what = "(observable, hidden) states" if self.full_state else "observable states"
+            raise ParameterError(f"rollout table has shape {pi.shape}; the model has {rows} "
+                                 f"{what} and {n_actions} actions")
         if pi.shape[1] < n_actions:
-            pi = np.hstack([pi, np.zeros((n_obs, n_actions - pi.shape[1]))])
+            pi = np.hstack([pi, np.zeros((rows, n_actions - pi.shape[1]))])
         return np.ascontiguousarray(np.cumsum(pi, axis=1))
 
     def __call__(self, x: int, rng: np.random.Generator) -> int:
@@ -73,3 +78,13 @@ def uniform_rollout(n_actions: int) -> RolloutCallable:
         return min(a, n_actions - 1)
 
     return policy
+
+
+def oracle_rollout(model) -> TableRollout:
+    """The optimal policy of the fully observed MDP over (x, h), as a full-state rollout."""
+    from planners.value_iteration import value_iteration
+
+    h0 = int(np.argmax(model.b0))
+    solved = value_iteration(model.with_initial_hidden(h0).fully_observable())
+    policy = solved.policy if solved.horizon is None else solved.policy[0]
+    return TableRollout(np.where(policy < 0, 0, policy).astype(np.int64), full_state=True)

@@ -369,3 +369,29 @@ def test_generative_path_runs_the_same_algorithm(k2):
     p = POMCP(Generative(k2), sims=100, seed=0)
     p.search()
     assert np.allclose(p.belief, k2.b0)
+
+
+def test_full_state_rollout_follows_the_oracle_policy():
+    """A full-state rollout table is read at row x*H + h: from (t1, h) the oracle rollout's
+    mean return is the oracle's value, -8.5 for a novice (robot twice) and -6 for an expert
+    (human twice)."""
+    from games.simple_tasks import build
+    from planners import _pomcp_numba as kernels
+    from planners.rollout import oracle_rollout
+
+    model = build(k=2).to_momdp()
+    table = oracle_rollout(model)
+    assert table.full_state and table.pi.shape == (model.n_obs * model.n_hidden, 2)
+    cdf = table.for_model(model.n_obs, model.n_actions, model.n_hidden)
+    cum = kernels.run_cumsum(model.ptr, model.prob)
+    rng = np.random.default_rng(5)
+    for h, expected in ((0, -8.5), (1, -6.0)):
+        returns = np.array([kernels.rollout(
+            rng, model.ptr, model.next_x, model.next_h, cum, model.reward,
+            model.terminal, model.n_obs, model.n_hidden, model.n_actions, 1.0, model.x0, h,
+            10, True, cdf) for _ in range(20_000)])
+        se = returns.std(ddof=1) / np.sqrt(len(returns))
+        assert abs(returns.mean() - expected) < 4 * se
+    with pytest.raises(ParameterError, match="observable, hidden"):
+        TableRollout(np.zeros(model.n_obs, dtype=np.int64), full_state=True).for_model(
+            model.n_obs, model.n_actions, model.n_hidden)
