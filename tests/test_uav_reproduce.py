@@ -24,8 +24,11 @@ def test_parse_range():
 def test_reproduce_uav_writes_table_and_figure(tmp_path, capsys):
     out = tmp_path / "fig6"
     args = ["reproduce", "uav", "--nf", "2", "--runs", "12", "--workers", "1", "--out",
-            str(out), "--no-progress"]
+            str(out), "--no-progress", "--record", str(tmp_path / "logs")]
     assert main(args) == 0
+    from coop_sa.log_reader import read_logs
+
+    assert len(read_logs([tmp_path / "logs"])) == 4 * 12   # every episode recorded
     printed = capsys.readouterr().out
     assert "mean_petrol" not in printed and "momdp" in printed and "oracle" in printed
     rows = json.loads((out / "figure6.json").read_text())

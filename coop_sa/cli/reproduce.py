@@ -11,6 +11,7 @@ import tomllib
 from pathlib import Path
 
 from coop_sa.errors import ParameterError
+from coop_sa.recording import add_record_arguments, recorder_from_args
 
 CONFIGS = Path(__file__).resolve().parents[2] / "games" / "configs"
 DEFAULT_OUT = Path("results") / "reproduce"
@@ -62,7 +63,8 @@ def _add_uav(exp, name: str) -> None:
     u.add_argument("--config", type=Path, default=CONFIGS / "uav_figure6.toml",
                    help="the tournament config to run (default: the shipped one)")
     u.add_argument("--no-progress", action="store_true", help="no progress bar")
-    u.set_defaults(func=run_uav)
+    add_record_arguments(u)
+    u.set_defaults(func=run_uav, record_per="run")   # one MCAP file per batch and worker
 
 
 def uav_config(args) -> dict:
@@ -131,8 +133,10 @@ def run_uav(args) -> int:
                              "'mdp'")
     out = args.out or DEFAULT_OUT / ("uav-quick" if args.quick else "uav")
     start = time.perf_counter()
+    recorder = recorder_from_args(args, game=config.game, run=f"reproduce-{config.name}",
+                                  meta={"experiment": "uav-figure6"})
     records = run_tournament(config, out / "episodes.jsonl", workers=args.workers,
-                             progress=not args.no_progress)
+                             progress=not args.no_progress, recorder=recorder)
     wall = time.perf_counter() - start
     rows = summarize(records, config)
     fig_rows = figure6_rows(rows)
