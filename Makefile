@@ -24,8 +24,7 @@ lint: install
 	$(BIN)/ruff check .
 
 reproduce: install
-	$(BIN)/coop-sa solve simple --k 2 --planner exact
-	$(BIN)/coop-sa policy simple --k 2
+	$(BIN)/coop-sa reproduce all --quick --out results/report-quick
 
 clean:
 	rm -rf $(VENV) build *.egg-info

@@ -48,7 +48,7 @@ from coop_sa.errors import CoopSAError
 
 FORMAT = "coop-sa-episode/1"
 PROFILE = "coop-sa"
-DEFAULT_DIR = "logs"
+DEFAULT_DIR = os.environ.get("COOP_SA_LOG_DIR", "logs")   # where recordings go by default
 DEFAULT_CHUNK_SIZE = 1024 * 1024
 PER = ("episode", "run")
 

@@ -7,11 +7,13 @@ group (``coop_sa.games``, ``coop_sa.operators``, ``coop_sa.arbiters``), or a
 
 from __future__ import annotations
 
+import copy
 import importlib
+import inspect
 from importlib.metadata import entry_points
 from typing import Any
 
-from coop_sa.errors import PluginError
+from coop_sa.errors import CoopSAError, PluginError
 
 GROUPS = ("games", "operators", "arbiters")
 
@@ -69,6 +71,52 @@ def resolve(group: str, name: str) -> Any:
         return _load_path(name)
     known = ", ".join(names(group)) or "none"
     raise PluginError(f"unknown {group[:-1]} {name!r}; known: {known}; or give package.module:Name")
+
+
+# What an object of each group must have (see coop_sa.agents and coop_sa.episode).
+INTERFACES = {"operators": (("act", "reset"), "coop_sa.agents.OperatorPolicy"),
+              "arbiters": (("act", "reset"), "coop_sa.agents.Arbiter"),
+              "games": (("reset", "step", "possible_agents"), "a PettingZoo AEC env")}
+
+
+def takes_game_params(factory: Any) -> bool:
+    """True if ``factory`` accepts a ``game_params`` keyword (or any keyword)."""
+    try:
+        params = inspect.signature(factory).parameters.values()
+    except (TypeError, ValueError):
+        return False
+    return any(p.name == "game_params" or p.kind is p.VAR_KEYWORD for p in params)
+
+
+def build(group: str, name: str, kwargs: dict[str, Any] | None = None,
+          game_params: dict[str, Any] | None = None) -> Any:
+    """Resolve ``name`` in ``group`` and call it with ``kwargs``.
+
+    Operators and arbiters whose factory takes ``game_params`` also get the game's parameters
+    (so that a model-based arbiter plans on the world the game simulates). A PluginError says
+    what does not fit: a factory that rejects its arguments, or an object without the group's
+    interface.
+    """
+    factory = resolve(group, name)
+    if not callable(factory):
+        raise PluginError(f"{group[:-1]} {name!r} is {type(factory).__name__}, not a class or "
+                          "factory")
+    kwargs = dict(kwargs or {})
+    if game_params is not None and group != "games" and takes_game_params(factory):
+        kwargs["game_params"] = copy.deepcopy(game_params)
+    try:
+        obj = factory(**kwargs)
+    except CoopSAError:
+        raise
+    except TypeError as exc:
+        raise PluginError(f"{group[:-1]} {name!r} rejected its arguments "
+                          f"{sorted(k for k in kwargs if k != 'game_params')}: {exc}") from None
+    needs, interface = INTERFACES[group]
+    missing = [m for m in needs if not hasattr(obj, m)]
+    if missing:
+        raise PluginError(f"{group[:-1]} {name!r} built {type(obj).__name__}, which does not "
+                          f"fit {interface} (missing {', '.join(missing)})")
+    return obj
 
 
 _loaded = False

@@ -16,7 +16,8 @@ from typing import Any
 import numpy as np
 
 from coop_sa import registry
-from coop_sa.errors import CoopSAError, ParameterError, PluginError
+from coop_sa.errors import ParameterError
+from coop_sa.recording import add_record_arguments, recorder_from_args, run_recorded
 
 ALIASES = {"known": "known_0", "unknown": "unknown_0"}
 
@@ -40,6 +41,10 @@ def register(sub) -> None:
     p.add_argument("--arbiter", default="alternate",
                    help="arbiter name (default: alternate); model-free ones: always-known, "
                         "always-unknown, alternate, random")
+    p.add_argument("--arbiter-arg", action="append", default=[], metavar="KEY=VALUE",
+                   help="keyword argument for the arbiter, e.g. sims=2000 or spec=m.toml "
+                        "(VALUE is JSON, else a string); repeatable. Arbiters that take "
+                        "game_params also get the --game-arg values")
     p.add_argument("--games", type=int, default=10, help="episodes to play (default: 10)")
     p.add_argument("--seed", type=int, default=0, help="seed of the first episode (default 0)")
     p.add_argument("--level", metavar="FILE", help="level file (game argument level=FILE)")
@@ -50,6 +55,7 @@ def register(sub) -> None:
                    help="write the first episode as an animated GIF (a frame per step)")
     p.add_argument("--json", action="store_true", help="print a JSON summary instead")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    add_record_arguments(p)
     p.set_defaults(func=run)
 
 
@@ -70,30 +76,6 @@ def _pairs(items: list[str], what: str) -> list[tuple[str, str]]:
     return out
 
 
-def build(group: str, name: str, kwargs: dict[str, Any]) -> Any:
-    """Resolve ``name`` in ``group`` and build it; a PluginError says what does not fit."""
-    factory = registry.resolve(group, name)
-    if not callable(factory):
-        raise PluginError(f"{group[:-1]} {name!r} is {type(factory).__name__}, not a class or "
-                          f"factory")
-    try:
-        obj = factory(**kwargs)
-    except CoopSAError:
-        raise
-    except TypeError as exc:
-        raise PluginError(f"{group[:-1]} {name!r} rejected its arguments {sorted(kwargs)}: "
-                          f"{exc}") from None
-    needs = ("act", "reset") if group != "games" else ("reset", "step", "possible_agents")
-    missing = [m for m in needs if not hasattr(obj, m)]
-    if missing:
-        interface = {"operators": "coop_sa.agents.OperatorPolicy",
-                     "arbiters": "coop_sa.agents.Arbiter",
-                     "games": "a PettingZoo AEC env"}[group]
-        raise PluginError(f"{group[:-1]} {name!r} built {type(obj).__name__}, which does not "
-                          f"fit {interface} (missing {', '.join(missing)})")
-    return obj
-
-
 def confidence(values: list[float]) -> tuple[float, float]:
     """Mean and the half-width of its 95% Student-t interval (0 for one value)."""
     from scipy import stats
@@ -109,8 +91,6 @@ def confidence(values: list[float]) -> tuple[float, float]:
 def run(args) -> int:
     from tqdm import tqdm
 
-    from coop_sa.episode import run_episode
-
     if args.games < 1:
         raise ParameterError(f"--games must be >= 1, got {args.games}")
     game_kwargs = {k: _value(v) for k, v in _pairs(args.game_arg, "--game-arg")}
@@ -118,7 +98,7 @@ def run(args) -> int:
         game_kwargs["level"] = args.level
     if args.render:
         game_kwargs["render_mode"] = "rgb_array"
-    env = build("games", args.game, game_kwargs)
+    env = registry.build("games", args.game, game_kwargs)
     agents = list(env.possible_agents)
     choices: dict[str, list[str]] = {}
     for alias, agent in ALIASES.items():
@@ -144,9 +124,12 @@ def run(args) -> int:
             raise ParameterError(f"--op-arg {key!r}: expected AGENT.KEY with AGENT one of "
                                  f"{', '.join(agents[1:])}")
         op_kwargs[agent][arg] = _value(value)
-    pools = {a: {n: build("operators", n, op_kwargs[a]) for n in choices[a]}
-             for a in agents[1:]}
-    arbiter = build("arbiters", args.arbiter, {})
+    pools = {a: {n: registry.build("operators", n, op_kwargs[a], game_kwargs)
+                 for n in choices[a]} for a in agents[1:]}
+    arbiter_kwargs = {k: _value(v) for k, v in _pairs(args.arbiter_arg, "--arbiter-arg")}
+    arbiter = registry.build("arbiters", args.arbiter, arbiter_kwargs, game_kwargs)
+    recorder = recorder_from_args(args, game=args.game, game_args=game_kwargs,
+                                  meta={"command": "play"})
     draw = np.random.default_rng(np.random.SeedSequence([args.seed, 7919]))
     totals: list[float] = []
     frames: list[np.ndarray] = []
@@ -170,12 +153,14 @@ def run(args) -> int:
             def on_step(step, e):
                 if not frames or step.agent != agents[0]:  # the start, then every move
                     frames.append(e.render())
-        result = run_episode(env, arbiter, operators, seed=seed, on_step=on_step,
-                             options=options)
+        result = run_recorded(recorder, env, arbiter, operators, seed=seed, on_step=on_step,
+                              options=options)
         totals.append(result.total_reward)
         key = ",".join(f"{a}={players[a]}" for a in agents[1:])
         by_identity.setdefault(key, []).append(result.total_reward)
     env.close()
+    if recorder is not None:
+        recorder.close()
     if args.render and frames:
         from PIL import Image
 

@@ -8,8 +8,6 @@ class runs in this process, in a spawned worker process, or as a Ray actor.
 
 from __future__ import annotations
 
-import copy
-import inspect
 import json
 import sys
 import time
@@ -32,33 +30,9 @@ Task = tuple[int, str, list[int]]
 CACHE_SIZE = 32
 
 
-def _takes_game_params(obj: Any) -> bool:
-    try:
-        params = inspect.signature(obj).parameters.values()
-    except (TypeError, ValueError):
-        return False
-    return any(p.name == "game_params" or p.kind is p.VAR_KEYWORD for p in params)
-
-
 def build_player(group: str, spec: PlayerSpec, game_params: dict[str, Any]) -> Any:
     """``factory(game_params=..., **kwargs)``; a factory without ``game_params`` gets kwargs."""
-    factory = registry.resolve(group, spec.name)
-    if not callable(factory):
-        raise PluginError(f"{group[:-1]} {spec.name!r} is not callable: {factory!r}")
-    kwargs = dict(spec.kwargs)
-    if _takes_game_params(factory):
-        kwargs["game_params"] = copy.deepcopy(game_params)
-    try:
-        player = factory(**kwargs)
-    except CoopSAError:
-        raise
-    except TypeError as exc:
-        raise PluginError(f"{group[:-1]} {spec.name!r} rejected its arguments "
-                          f"{sorted(spec.kwargs)}: {exc}") from None
-    if not (hasattr(player, "act") and hasattr(player, "reset")):
-        raise PluginError(f"{group[:-1]} {spec.name!r} built {type(player).__name__}, which "
-                          f"has no act/reset (see coop_sa.agents)")
-    return player
+    return registry.build(group, spec.name, spec.kwargs, game_params)
 
 
 class TimedArbiter(Arbiter):
