@@ -16,6 +16,7 @@ from coop_sa.belief import update_belief
 from coop_sa.cli import main
 from coop_sa.log_reader import log_files, read_log, read_logs, replay_episode
 from coop_sa.recording import (
+    DEFAULT_DIR,
     SCHEMAS,
     EpisodeRecorder,
     LogError,
@@ -152,9 +153,9 @@ def test_record_arguments_and_helper(tmp_path):
     parser = argparse.ArgumentParser()
     add_record_arguments(parser)
     args = parser.parse_args([])
-    assert args.record == "logs" and not args.no_record
+    assert args.record == DEFAULT_DIR and not args.no_record
     rec = recorder_from_args(args, game="model")
-    assert isinstance(rec, EpisodeRecorder) and str(rec.directory) == "logs"
+    assert isinstance(rec, EpisodeRecorder) and str(rec.directory) == DEFAULT_DIR
     assert recorder_from_args(parser.parse_args(["--no-record"]), game="model") is None
     args = parser.parse_args(["--record", str(tmp_path / "elsewhere")])
     rec = recorder_from_args(args, game="model", run="x")

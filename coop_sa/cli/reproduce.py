@@ -1,6 +1,6 @@
 """``coop-sa reproduce EXPERIMENT``: re-run one of the paper's experiments from its shipped
 tournament config and write its table and figure. Each experiment is a subcommand
-(``uav`` now; ``angry-birds`` and ``all`` can be added with ``EXPERIMENTS``)."""
+(``uav``, ``angry-birds``, ``all``: see ``EXPERIMENTS``)."""
 
 from __future__ import annotations
 
@@ -162,9 +162,12 @@ def _add_angry_birds(exp, name: str) -> None:
     add_parser(exp, name)
 
 
-# name -> (function adding the subcommand's parser, description); `all` can go here.
-EXPERIMENTS = {"uav": (_add_uav, "Figure 6"), "angry-birds": (_add_angry_birds, "Figures 7-8")}
+def _add_all(exp, name: str) -> None:
+    from coop_sa.cli.reproduce_all import add_parser
 
-from coop_sa.cli import reproduce_angry_birds as _angry_birds  # noqa: E402
+    add_parser(exp, name)
 
-EXPERIMENTS["angry-birds"] = (_angry_birds.add_parser, "Figures 7-8")
+
+# name -> (function adding the subcommand's parser, description)
+EXPERIMENTS = {"uav": (_add_uav, "Figure 6"), "angry-birds": (_add_angry_birds, "Figures 7-8"),
+               "all": (_add_all, "everything, with a Markdown report")}

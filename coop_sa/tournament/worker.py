@@ -60,6 +60,12 @@ class TimedArbiter(Arbiter):
         self.inner.observe(action, observation)
         self.seconds += time.perf_counter() - t
 
+    def attach(self, env: Any) -> None:
+        """Hand the game to a privileged inner arbiter (an oracle), as run_episode would."""
+        attach = getattr(self.inner, "attach", None)
+        if attach is not None:
+            attach(env)
+
     @property
     def belief(self) -> dict[str, float] | None:
         return getattr(self.inner, "belief", None)

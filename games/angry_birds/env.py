@@ -136,7 +136,7 @@ class raw_env(AECEnv):  # noqa: N801 - PettingZoo's naming
                  levels: list[str | Path | Level] | None = None,
                  render_mode: str | None = None, max_shot_time: float = MAX_SHOT_TIME,
                  render_size: tuple[int, int] = (640, 360), generated_levels: int = 0,
-                 generator_seed: int = 0):
+                 generator_seed: int = 0, unknown_identity: str | None = None):
         super().__init__()
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ParameterError(f"render_mode must be one of "
@@ -181,7 +181,9 @@ class raw_env(AECEnv):  # noqa: N801 - PettingZoo's naming
                               UNKNOWN: launch_space()}
         self.np_random, self._seed = seeding.np_random(None)
         self._players: dict[str, str] = {}
-        self._unknown_identity: str | None = None
+        # The unknown player's true identity, if the caller tells it (here or in reset's
+        # options): recorded, and read by privileged arbiters through current_profiles().
+        self._unknown_identity: str | None = unknown_identity
         self._window = None
         self.level = self.levels[0]
         self._start(self.level)
@@ -247,6 +249,16 @@ class raw_env(AECEnv):  # noqa: N801 - PettingZoo's naming
     def abstract_state(self) -> str:
         """The MOMDP's observable state label: birds and pigs left, e.g. ``"b5p6"``."""
         return f"b{self.birds_left}p{self.pigs_left}"
+
+    def current_profiles(self) -> dict[str, str]:
+        """The players' true profiles as far as the game was told them (an oracle reads
+        this): ``{"unknown": identity}`` once ``unknown_identity`` is given."""
+        out = {}
+        if self._players.get(KNOWN):
+            out["known"] = self._players[KNOWN]
+        if self._unknown_identity is not None:
+            out["unknown"] = self._unknown_identity
+        return out
 
     def episode_info(self) -> dict:
         return {"game": "angry-birds", "level": self.level.name, "level_source":
