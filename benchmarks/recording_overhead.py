@@ -8,8 +8,9 @@ the same episodes and the same machine load. Prints one JSON line per game::
 
 ``model`` (the simple 2-task example sampled by the model game) is nearly free to step, so
 there the recorder's fixed cost per file (open, header, summary, footer, rename: ~1 ms)
-dominates; ``uav`` and ``angry-birds`` are the games people record. ``--per run`` measures
-the one-file-per-run mode, which has no per-file cost.
+dominates; ``uav`` and ``angry-birds`` are the games people record (with a random arbiter);
+``uav-pomcp`` plays the UAV game with the MOMDP-POMCP arbiter of the Figure 6 experiment.
+``--per run`` measures the one-file-per-run mode, which has no per-file cost.
 """
 
 from __future__ import annotations
@@ -28,38 +29,51 @@ from coop_sa.recording import EpisodeRecorder
 TARGET = 0.10
 
 
+def uav_pomcp_case():
+    """The UAV game as the Figure 6 experiment plays it: the MOMDP-POMCP arbiter (300 sims)."""
+    from games.uav import env
+    from operators.uav import UAVAuto, UAVHuman
+    from planners.arbiters import POMCPArbiter
+
+    arbiter = POMCPArbiter({"n_f": 5}, sims=300, c=300.0, rollout="photo-human")
+    return ("uav-pomcp", env(n_f=5), lambda: {"human_0": UAVHuman(), "auto_0": UAVAuto()},
+            lambda: arbiter)
+
+
 def model_case():
     from games.model_game import ModelGame, ModelOperator
     game = ModelGame()
-    return "model", game, lambda: {a: ModelOperator() for a in game.operator_agents}
+    return "model", game, lambda: {a: ModelOperator() for a in game.operator_agents}, None
 
 
 def uav_case():
     from games.uav import env
     from operators.uav import UAVAuto, UAVHuman
-    return "uav", env(), lambda: {"human_0": UAVHuman(), "auto_0": UAVAuto()}
+    return "uav", env(), lambda: {"human_0": UAVHuman(), "auto_0": UAVAuto()}, None
 
 
 def angry_birds_case():
     from games.angry_birds.env import raw_env
     from operators.angry_birds import KnownPlayer, RandomPlayer
     return "angry-birds", raw_env(), lambda: {"known_0": KnownPlayer(),
-                                              "unknown_0": RandomPlayer()}
+                                              "unknown_0": RandomPlayer()}, None
 
 
-def measure(name, game, operators, episodes: int, seed: int, per: str) -> dict:
+def measure(name, game, operators, arbiter, episodes: int, seed: int, per: str) -> dict:
+    """``arbiter``: a factory of the arbiter to play with (None: a random arbiter)."""
     plain, recorded, steps, sizes = [], [], 0, []
+    make_arbiter = arbiter or RandomArbiter
     with tempfile.TemporaryDirectory() as tmp:
         rec = EpisodeRecorder(tmp, game=name, run="bench", per=per)
-        run_episode(game, RandomArbiter(), operators(), seed=seed)  # warm-up (imports, JIT)
-        rec.run_episode(game, RandomArbiter(), operators(), seed=seed)
+        run_episode(game, make_arbiter(), operators(), seed=seed)  # warm-up (imports, JIT)
+        rec.run_episode(game, make_arbiter(), operators(), seed=seed)
         for i in range(episodes):
             s = seed + 1 + i
             t = time.perf_counter()
-            r = run_episode(game, RandomArbiter(), operators(), seed=s)
+            r = run_episode(game, make_arbiter(), operators(), seed=s)
             plain.append(time.perf_counter() - t)
             t = time.perf_counter()
-            rec.run_episode(game, RandomArbiter(), operators(), seed=s)
+            rec.run_episode(game, make_arbiter(), operators(), seed=s)
             recorded.append(time.perf_counter() - t)
             steps += len(r.steps)
             if per == "episode":
@@ -83,11 +97,13 @@ def main() -> None:
     ap.add_argument("--episodes", type=int, default=200, help="episodes of model and uav")
     ap.add_argument("--ab-games", type=int, default=10, help="Angry Birds games")
     ap.add_argument("--seed", type=int, default=0)
-    ap.add_argument("--games", nargs="+", default=["model", "uav", "angry-birds"])
+    ap.add_argument("--games", nargs="+",
+                    default=["model", "uav", "uav-pomcp", "angry-birds"])
     ap.add_argument("--per", nargs="+", default=["episode", "run"], choices=["episode", "run"],
                     help="recorder file modes to measure")
     args = ap.parse_args()
-    cases = {"model": model_case, "uav": uav_case, "angry-birds": angry_birds_case}
+    cases = {"model": model_case, "uav": uav_case, "uav-pomcp": uav_pomcp_case,
+             "angry-birds": angry_birds_case}
     for name in args.games:
         n = args.ab_games if name == "angry-birds" else args.episodes
         for per in args.per:
