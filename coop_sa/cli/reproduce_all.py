@@ -45,7 +45,7 @@ def add_parser(exp, name: str) -> None:
     p.set_defaults(func=run)
 
 
-def _simple_section(quick: bool) -> tuple[str, dict]:
+def _simple_section() -> tuple[str, dict]:
     from games.simple_tasks import build
     from planners.exact import format_policy, solve_exact
     from planners.pomcp import POMCP
@@ -53,7 +53,7 @@ def _simple_section(quick: bool) -> tuple[str, dict]:
     lines = ["## Simple k-task example (paper section 4.6, Figure 4)", "",
              "| k | exact value | Q(human) | Q(robot) | first action | POMCP first action "
              "| POMCP Q(human) | POMCP Q(robot) |", "|---|---|---|---|---|---|---|---|"]
-    sims = 20_000 if quick else 200_000
+    sims = 300_000   # about a second per model; enough to pick the exact first action
     data = {}
     for k in (2, 3, 4):
         model = build(k=k).to_momdp()
@@ -98,7 +98,7 @@ def run(args) -> int:
         ["--no-record"] if args.no_record else ["--record", str(args.record)])
     start = time.perf_counter()
     print("== simple k-task example", flush=True)
-    simple_md, simple = _simple_section(args.quick)
+    simple_md, simple = _simple_section()
     print(simple_md)
     sections = [simple_md]
     timings = {"simple": time.perf_counter() - start}
