@@ -26,16 +26,19 @@ _REWARD_KEYS = {"enter", "action", "transition"}
 _OPERATOR_KEYS = {"hidden", "profiles", "initial", "performance", "active", "dormant"}
 
 
-def _check_keys(table: dict, allowed: set[str], where: str) -> None:
+def check_keys(table: dict, allowed: set[str], where: str) -> None:
+    """A SpecError naming ``where`` if ``table`` has keys outside ``allowed`` (typos)."""
     extra = sorted(set(table) - allowed)
     if extra:
         raise SpecError(f"{where}: unknown key(s) {extra}; allowed: {sorted(allowed)}")
 
 
-def _table(value: Any, where: str) -> dict:
+def expect_table(value: Any, where: str) -> dict:
+    """``value`` if it is a TOML table, else a SpecError naming ``where``."""
     if not isinstance(value, dict):
-        raise SpecError(f"{where}: expected a table, got {type(value).__name__}")
+        raise SpecError(f"{where}: expected a table, got {type(value).__name__} {value!r}")
     return value
+
 
 
 def _number(value: Any, where: str) -> float:
@@ -48,7 +51,7 @@ def _number(value: Any, where: str) -> float:
 
 def _row(row: Any, names: list[str], where: str, check_sum: bool = True) -> np.ndarray:
     """A {name: probability} table as a vector over ``names``, every entry checked."""
-    row = _table(row, where)
+    row = expect_table(row, where)
     vec = np.zeros(len(names))
     index = {n: i for i, n in enumerate(names)}
     for name, p in row.items():
@@ -65,7 +68,7 @@ def _row(row: Any, names: list[str], where: str, check_sum: bool = True) -> np.n
 
 def _profile_rows(table: Any, profiles: list[str], where: str) -> np.ndarray:
     """A {profile: {profile': p}} table as an (L, L) matrix; missing rows stay put."""
-    table = _table(table, where)
+    table = expect_table(table, where)
     mat = np.eye(len(profiles))
     for prof, row in table.items():
         if prof not in profiles:
@@ -76,7 +79,7 @@ def _profile_rows(table: Any, profiles: list[str], where: str) -> np.ndarray:
 
 def _operator(name: str, tab: dict, states: list[str], terminal: np.ndarray) -> OperatorModel:
     where = f"operator {name!r}"
-    _check_keys(tab, _OPERATOR_KEYS, where)
+    check_keys(tab, _OPERATOR_KEYS, where)
     hidden = tab.get("hidden", False)
     if not isinstance(hidden, bool):
         raise SpecError(f"{where}: 'hidden' must be true or false")
@@ -98,7 +101,7 @@ def _operator(name: str, tab: dict, states: list[str], terminal: np.ndarray) -> 
         initial = _row(init, profiles, f"{where}, initial belief", check_sum=False)
         if abs(initial.sum() - 1) > ROW_TOLERANCE:
             raise SpecError(f"{where}: initial belief sums to {float(initial.sum())!r}, not 1")
-    perf_tab = _table(tab.get("performance", {}), f"{where}, performance")
+    perf_tab = expect_table(tab.get("performance", {}), f"{where}, performance")
     for prof in perf_tab:
         if prof not in profiles:
             raise SpecError(f"{where}: performance given for unknown profile {prof!r}; "
@@ -107,7 +110,7 @@ def _operator(name: str, tab: dict, states: list[str], terminal: np.ndarray) -> 
     for j, prof in enumerate(profiles):
         if prof not in perf_tab:
             raise SpecError(f"{where}: missing performance MC for profile {prof!r}")
-        rows = _table(perf_tab[prof], f"{where}, profile {prof!r}")
+        rows = expect_table(perf_tab[prof], f"{where}, profile {prof!r}")
         for sname, row in rows.items():
             if sname not in states:
                 raise SpecError(f"{where}, profile {prof!r}: row for unknown state {sname!r}; "
@@ -121,8 +124,8 @@ def _operator(name: str, tab: dict, states: list[str], terminal: np.ndarray) -> 
     # active profile dynamics: per-profile rows, optionally overridden per state
     active = np.broadcast_to(np.eye(len(profiles)),
                              (len(states), len(profiles), len(profiles))).copy()
-    act_tab = dict(_table(tab.get("active", {}), f"{where}, active"))
-    by_state = _table(act_tab.pop("by_state", {}), f"{where}, active.by_state")
+    act_tab = dict(expect_table(tab.get("active", {}), f"{where}, active"))
+    by_state = expect_table(act_tab.pop("by_state", {}), f"{where}, active.by_state")
     if act_tab:
         active[:] = _profile_rows(act_tab, profiles, f"{where}, active")
     for sname, rows in by_state.items():
@@ -131,7 +134,7 @@ def _operator(name: str, tab: dict, states: list[str], terminal: np.ndarray) -> 
         s = states.index(sname)
         base = active[s].copy()
         override = _profile_rows(rows, profiles, f"{where}, active in state {sname!r}")
-        for prof in _table(rows, where):
+        for prof in expect_table(rows, where):
             base[profiles.index(prof)] = override[profiles.index(prof)]
         active[s] = base
     dormant = _profile_rows(tab.get("dormant", {}), profiles, f"{where}, dormant")
@@ -141,11 +144,11 @@ def _operator(name: str, tab: dict, states: list[str], terminal: np.ndarray) -> 
 
 def parse_spec(data: dict, source: str = "spec") -> SASystem:
     """Build and validate an SASystem from the parsed TOML tables."""
-    _check_keys(data, _TOP_KEYS, source)
-    system = _table(data.get("system"), f"{source}: [system]") if "system" in data else None
+    check_keys(data, _TOP_KEYS, source)
+    system = expect_table(data.get("system"), f"{source}: [system]") if "system" in data else None
     if system is None:
         raise SpecError(f"{source}: missing [system] table")
-    _check_keys(system, _SYSTEM_KEYS, f"{source}: [system]")
+    check_keys(system, _SYSTEM_KEYS, f"{source}: [system]")
     states = system.get("states")
     if (not isinstance(states, list) or not states
             or not all(isinstance(s, str) for s in states)):
@@ -166,24 +169,24 @@ def parse_spec(data: dict, source: str = "spec") -> SASystem:
     horizon = system.get("horizon")
     if horizon is not None and (not isinstance(horizon, int) or horizon < 1):
         raise SpecError(f"{source}: [system] horizon must be a positive integer")
-    ops_tab = _table(data.get("operators", {}), f"{source}: [operators]")
+    ops_tab = expect_table(data.get("operators", {}), f"{source}: [operators]")
     if not ops_tab:
         raise SpecError(f"{source}: no operators; add [operators.NAME] tables")
-    operators = [_operator(name, _table(tab, f"operator {name!r}"), states, terminal)
+    operators = [_operator(name, expect_table(tab, f"operator {name!r}"), states, terminal)
                  for name, tab in ops_tab.items()]
-    rewards = _table(data.get("rewards", {}), f"{source}: [rewards]")
-    _check_keys(rewards, _REWARD_KEYS, f"{source}: [rewards]")
+    rewards = expect_table(data.get("rewards", {}), f"{source}: [rewards]")
+    check_keys(rewards, _REWARD_KEYS, f"{source}: [rewards]")
     enter = np.zeros(len(states))
-    for sname, r in _table(rewards.get("enter", {}), "[rewards.enter]").items():
+    for sname, r in expect_table(rewards.get("enter", {}), "[rewards.enter]").items():
         if sname not in states:
             raise SpecError(f"{source}: [rewards.enter] unknown state {sname!r}")
         enter[states.index(sname)] = _number(r, f"[rewards.enter] {sname!r}")
     names = [op.name for op in operators]
     action = np.zeros((len(states), len(operators)))
-    for opname, rows in _table(rewards.get("action", {}), "[rewards.action]").items():
+    for opname, rows in expect_table(rewards.get("action", {}), "[rewards.action]").items():
         if opname not in names:
             raise SpecError(f"{source}: [rewards.action] unknown operator {opname!r}")
-        for sname, r in _table(rows, f"[rewards.action.{opname}]").items():
+        for sname, r in expect_table(rows, f"[rewards.action.{opname}]").items():
             value = _number(r, f"[rewards.action.{opname}] {sname!r}")
             if sname == "*":
                 action[:, names.index(opname)] += value
@@ -192,10 +195,10 @@ def parse_spec(data: dict, source: str = "spec") -> SASystem:
             else:
                 raise SpecError(f"{source}: [rewards.action.{opname}] unknown state {sname!r}")
     move = np.zeros((len(states), len(states)))
-    for sname, row in _table(rewards.get("transition", {}), "[rewards.transition]").items():
+    for sname, row in expect_table(rewards.get("transition", {}), "[rewards.transition]").items():
         if sname not in states:
             raise SpecError(f"{source}: [rewards.transition] unknown state {sname!r}")
-        for s2, r in _table(row, f"[rewards.transition] {sname!r}").items():
+        for s2, r in expect_table(row, f"[rewards.transition] {sname!r}").items():
             if s2 not in states:
                 raise SpecError(f"{source}: [rewards.transition] {sname!r} -> unknown state "
                                 f"{s2!r}")

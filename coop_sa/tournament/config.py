@@ -18,6 +18,7 @@ from typing import Any
 
 from coop_sa import registry
 from coop_sa.errors import SpecError
+from coop_sa.spec import check_keys, expect_table
 
 _TOP_KEYS = {"name", "description", "game", "game_params", "sweep", "operators", "arbiters",
              "run"}
@@ -115,18 +116,6 @@ def cell_key(cell: dict[str, Any]) -> str:
     return json.dumps(cell, sort_keys=True, default=str)
 
 
-def _check_keys(table: dict, allowed: set[str], where: str) -> None:
-    extra = sorted(set(table) - allowed)
-    if extra:
-        raise SpecError(f"{where}: unknown key(s) {extra}; allowed: {sorted(allowed)}")
-
-
-def _table(value: Any, where: str) -> dict:
-    if not isinstance(value, dict):
-        raise SpecError(f"{where}: expected a table, got {type(value).__name__} {value!r}")
-    return value
-
-
 def _int(value: Any, where: str, minimum: int | None = None) -> int:
     if isinstance(value, bool) or not isinstance(value, int):
         raise SpecError(f"{where}: expected an integer, got {value!r}")
@@ -149,7 +138,7 @@ def _player(value: Any, where: str, group: str, allow_list: bool) -> list[Player
     """``"name"``, ``["a", "b"]`` or ``{name = ..., **kwargs}`` (name a list if allowed)."""
     if isinstance(value, str | list):
         value = {"name": value}
-    table = _table(value, where)
+    table = expect_table(value, where)
     if "name" not in table:
         raise SpecError(f"{where}: missing 'name' (the {group[:-1]}'s registry name)")
     names = table["name"]
@@ -189,7 +178,7 @@ def load_config(path_or_dict: str | Path | dict[str, Any],
             raise SpecError(f"{src}: cannot read: {exc}") from None
         except tomllib.TOMLDecodeError as exc:
             raise SpecError(f"{src}: not valid TOML: {exc}") from None
-    _check_keys(raw, _TOP_KEYS, src)
+    check_keys(raw, _TOP_KEYS, src)
 
     name = raw.get("name", Path(src).stem if src != "<config>" else "tournament")
     if not isinstance(name, str) or not name:
@@ -201,8 +190,8 @@ def load_config(path_or_dict: str | Path | dict[str, Any],
         raise SpecError(f"{src}: 'game' must be a non-empty string, got {game!r}")
     _resolve("games", game, f"{src}: game")
 
-    game_params = copy.deepcopy(_table(raw.get("game_params", {}), f"{src}: [game_params]"))
-    sweep_raw = _table(raw.get("sweep", {}), f"{src}: [sweep]")
+    game_params = copy.deepcopy(expect_table(raw.get("game_params", {}), f"{src}: [game_params]"))
+    sweep_raw = expect_table(raw.get("sweep", {}), f"{src}: [sweep]")
     sweep: dict[str, list] = {}
     for key, values in sweep_raw.items():
         where = f"{src}: [sweep] {key}"
@@ -218,21 +207,21 @@ def load_config(path_or_dict: str | Path | dict[str, Any],
             raise SpecError(f"{where}: {key!r} is reserved; rename the parameter")
         sweep[key] = copy.deepcopy(values)
 
-    ops_raw = _table(raw.get("operators", {}), f"{src}: [operators]")
+    ops_raw = expect_table(raw.get("operators", {}), f"{src}: [operators]")
     operators = {agent: _player(spec, f"{src}: [operators] {agent}", "operators", True)
                  for agent, spec in ops_raw.items()}
     clash = sorted(set(sweep) & {a for a, s in operators.items() if len(s) > 1})
     if clash:
         raise SpecError(f"{src}: {clash} is both a sweep parameter and a swept operator agent")
 
-    arb_raw = _table(raw.get("arbiters", {}), f"{src}: [arbiters]")
+    arb_raw = expect_table(raw.get("arbiters", {}), f"{src}: [arbiters]")
     if not arb_raw:
         raise SpecError(f"{src}: [arbiters] is empty: give at least one arbiter")
     arbiters = {label: _player(spec, f"{src}: [arbiters] {label}", "arbiters", False)[0]
                 for label, spec in arb_raw.items()}
 
-    run = _table(raw.get("run", {}), f"{src}: [run]")
-    _check_keys(run, _RUN_KEYS, f"{src}: [run]")
+    run = expect_table(raw.get("run", {}), f"{src}: [run]")
+    check_keys(run, _RUN_KEYS, f"{src}: [run]")
     episodes = _int(run.get("episodes", 100), f"{src}: [run] episodes", 1)
     seed = _int(run.get("seed", 0), f"{src}: [run] seed", 0)
     metric = run.get("metric", "return")
