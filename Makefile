@@ -16,7 +16,14 @@ $(STAMP): pyproject.toml | $(BIN)/python
 
 install: $(STAMP)
 
-test: install
+# The example third-party player package (examples/), installed so the tests can play it by
+# its entry-point name.
+EXAMPLE_STAMP := $(VENV)/.example-installed
+$(EXAMPLE_STAMP): examples/angry_birds_player/pyproject.toml | $(STAMP)
+	$(BIN)/python -m pip install --quiet -e examples/angry_birds_player
+	touch $(EXAMPLE_STAMP)
+
+test: install $(EXAMPLE_STAMP)
 	$(BIN)/ruff check .
 	$(BIN)/python -m pytest -q
 
