@@ -10,6 +10,15 @@ from coop_sa.sa_system import SASystem
 BUILTIN_MODELS = ("simple",)
 
 
+def add_model_arguments(parser) -> None:
+    """The MODEL argument with --k and --param, shared by spec, solve and policy."""
+    parser.add_argument("model", help="'simple' or a TOML spec file")
+    parser.add_argument("--k", type=int, default=None,
+                        help="number of tasks of 'simple' (default 2)")
+    parser.add_argument("--param", action="append", metavar="NAME=VALUE",
+                        help="override a parameter of a built-in model (repeatable)")
+
+
 def parse_params(pairs: list[str] | None) -> dict[str, float | int]:
     """``["robot=0.7", "k=3"]`` -> {"robot": 0.7, "k": 3}."""
     out: dict[str, float | int] = {}

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from coop_sa.models import load_model
+from coop_sa.models import add_model_arguments, load_model
 
 
 def register(sub) -> None:
@@ -10,10 +10,7 @@ def register(sub) -> None:
                        description="Solve MODEL exactly and print its optimal policy as a tree "
                                    "of observations, beliefs and actions (Figure 4 for "
                                    "'simple --k 2').")
-    p.add_argument("model", help="'simple' or a TOML spec file")
-    p.add_argument("--k", type=int, default=None, help="number of tasks of 'simple' (default 2)")
-    p.add_argument("--param", action="append", metavar="NAME=VALUE",
-                   help="override a parameter of a built-in model (repeatable)")
+    add_model_arguments(p)
     p.add_argument("--horizon", type=int, default=None, help="override the model's horizon")
     p.add_argument("--max-depth", type=int, default=None,
                    help="print the tree to this depth only")

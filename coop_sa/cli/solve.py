@@ -8,17 +8,14 @@ import time
 import numpy as np
 
 from coop_sa.errors import ParameterError
-from coop_sa.models import load_model
+from coop_sa.models import add_model_arguments, load_model
 
 
 def register(sub) -> None:
     p = sub.add_parser("solve", help="solve a model (exact, value iteration or POMCP)",
                        description="Solve MODEL at its initial belief and print the value, the "
                                    "first action and the Q value of every action.")
-    p.add_argument("model", help="'simple' or a TOML spec file")
-    p.add_argument("--k", type=int, default=None, help="number of tasks of 'simple' (default 2)")
-    p.add_argument("--param", action="append", metavar="NAME=VALUE",
-                   help="override a parameter of a built-in model (repeatable)")
+    add_model_arguments(p)
     p.add_argument("--planner", choices=["exact", "vi", "pomcp"], default="exact",
                    help="exact belief-tree solver (default), value iteration on the SA-MDP, "
                         "or POMCP")

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from coop_sa.models import load_model
+from coop_sa.models import add_model_arguments, load_model
 from coop_sa.spec import dumps_spec
 
 
@@ -10,10 +10,7 @@ def register(sub) -> None:
     p = sub.add_parser("spec", help="print a model's TOML spec",
                        description="Print the TOML spec of a built-in model (or re-print and "
                                    "so validate a spec file).")
-    p.add_argument("model", help="'simple' or a spec file")
-    p.add_argument("--k", type=int, default=None, help="number of tasks of 'simple' (default 2)")
-    p.add_argument("--param", action="append", metavar="NAME=VALUE",
-                   help="override a parameter of a built-in model (repeatable)")
+    add_model_arguments(p)
     p.set_defaults(func=run)
 
 
