@@ -98,14 +98,7 @@ class Worker:
 
     def _env(self, game_params: dict[str, Any]) -> Any:
         def build():
-            factory = registry.resolve("games", self.config.game)
-            try:
-                env = factory(**game_params)
-            except CoopSAError:
-                raise
-            except TypeError as exc:
-                raise PluginError(f"game {self.config.game!r} rejected its parameters "
-                                  f"{sorted(game_params)}: {exc}") from None
+            env = registry.build("games", self.config.game, game_params)
             agents = list(env.possible_agents)
             wanted = set(agents[1:])
             given = set(self.config.operators)
