@@ -29,7 +29,6 @@ from __future__ import annotations
 
 import argparse
 import atexit
-import json
 import os
 import re
 import time
@@ -40,6 +39,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+import orjson
 from mcap.writer import CompressionType, Writer
 
 from coop_sa.agents import Arbiter, OperatorPolicy
@@ -112,49 +112,14 @@ def _json_default(obj: Any) -> Any:
     return str(obj)
 
 
-_ENCODER = json.JSONEncoder(default=_json_default, separators=(",", ":"))
+_ORJSON_OPTIONS = orjson.OPT_SERIALIZE_NUMPY | orjson.OPT_NON_STR_KEYS
 
 
 def dumps(obj: Any) -> bytes:
-    """Compact JSON; numpy values become plain numbers and lists. (One shared encoder: making
-    one per call, as ``json.dumps`` with options does, costs more than the encoding.)"""
-    return _ENCODER.encode(obj).encode()
-
-
-_QUOTED: dict[str, str] = {}
-
-
-def _q(text: str) -> str:
-    """``text`` as a JSON string, cached: agent names and state labels repeat every step."""
-    out = _QUOTED.get(text)
-    if out is None:
-        if len(_QUOTED) > 100_000:
-            _QUOTED.clear()
-        out = _QUOTED[text] = json.dumps(text)
-    return out
-
-
-def _plain_number(v: Any) -> bool:
-    return (type(v) is float and v - v == 0) or type(v) is int
-
-
-def encode_step(msg: dict) -> bytes:
-    """The ``/step`` message as JSON, by hand when it holds only plain ints, floats and
-    strings (the common case, 3-4x faster than the json module), else by ``dumps``."""
-    action, before, after = msg["action"], msg["state_before"], msg["state_after"]
-    rewards = msg["rewards"]
-    if (type(action) is not int or type(before) is not str or type(after) is not str
-            or not _plain_number(msg["reward"])
-            or not all(_plain_number(v) and type(k) is str for k, v in rewards.items())):
-        return dumps(msg)
-    parts = ",".join(f"{_q(k)}:{v!r}" for k, v in rewards.items())
-    text = (f'{{"index":{msg["index"]},"round":{msg["round"]},"agent":{_q(msg["agent"])},'
-            f'"action":{action},"state_before":{_q(before)},"state_after":{_q(after)},'
-            f'"rewards":{{{parts}}},"reward":{msg["reward"]!r}')
-    if "profiles_before" in msg:
-        text += (f',"profiles_before":{_ENCODER.encode(msg["profiles_before"])}'
-                 f',"profiles_after":{_ENCODER.encode(msg["profiles_after"])}')
-    return (text + "}").encode()
+    """Compact JSON (orjson: a recorded step is written every few microseconds, and the
+    standard json module costs several times the MCAP writer). numpy values become plain
+    numbers and lists; non-finite floats become null, so every message is valid JSON."""
+    return orjson.dumps(obj, default=_json_default, option=_ORJSON_OPTIONS)
 
 
 _AGENT_SUFFIX = re.compile(r"_\d+$")
@@ -417,7 +382,7 @@ class EpisodeRecorder:
                 msg["profiles_before"] = state["profiles"]
                 msg["profiles_after"] = now
                 state["profiles"] = now
-            out.write("/step", msg, encode_step(msg))
+            out.write("/step", msg)
             if step.agent != ARBITER:
                 belief = arbiter.belief
                 if belief is not None:

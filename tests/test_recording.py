@@ -235,18 +235,17 @@ def test_damaged_files_are_one_line_at_the_cli(damaged, capsys):
     assert out.startswith("BAD") and "recoverable" in out
 
 
-def test_fast_step_encoding_matches_json():
-    from coop_sa.recording import dumps, encode_step
+def test_message_encoding_is_plain_json():
+    from coop_sa.recording import dumps
     base = {"index": 3, "round": 1, "agent": "human_0", "action": 2, "state_before": 'a"b\\c',
             "state_after": "é|x", "rewards": {"arbiter_0": -0.1, "human_0": 1e-300},
             "reward": -0.1}
-    variants = [base, {**base, "action": np.int64(2)}, {**base, "reward": float("nan")},
-                {**base, "action": [0.5, 1.0]}, {**base, "rewards": {"a": 3}, "reward": 3},
-                {**base, "profiles_before": {"human": "novice"},
-                 "profiles_after": {"human": "expert"}}]
-    for msg in variants:
-        assert json.loads(encode_step(msg)) == json.loads(dumps(msg)) or msg is variants[2]
-    assert json.loads(encode_step(variants[2]))["reward"] != 0  # NaN goes the slow way
+    assert json.loads(dumps(base)) == base
+    assert json.loads(dumps({**base, "action": np.int64(2)})) == base
+    assert json.loads(dumps({**base, "action": np.array([0.5, 1.0], dtype=np.float32)}))[
+        "action"] == [0.5, 1.0]
+    assert json.loads(dumps({**base, "reward": float("nan")}))["reward"] is None
+    assert json.loads(dumps({1: {2, 1}})) == {"1": [1, 2]}
 
 
 def test_run_mode_marks_a_failed_episode_incomplete(tmp_path):
