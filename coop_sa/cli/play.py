@@ -56,7 +56,8 @@ def register(sub) -> None:
     p.add_argument("--json", action="store_true", help="print a JSON summary instead")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     add_record_arguments(p)
-    p.set_defaults(func=run)
+    # one MCAP file per run: finished episodes are flushed as complete chunks (cheapest)
+    p.set_defaults(func=run, record_per="run")
 
 
 def _value(text: str) -> Any:
