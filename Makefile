@@ -25,7 +25,7 @@ $(EXAMPLE_STAMP): examples/angry_birds_player/pyproject.toml | $(STAMP)
 
 test: install $(EXAMPLE_STAMP)
 	$(BIN)/ruff check .
-	$(BIN)/python -m pytest -q
+	$(BIN)/python -m pytest -q $(if $(CI),-m "slow or not slow",)
 
 lint: install
 	$(BIN)/ruff check .

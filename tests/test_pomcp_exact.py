@@ -112,6 +112,14 @@ def play_episode(model, planner: POMCP, rng: np.random.Generator) -> float:
     return g
 
 
+# 20 models at once: each model's interval is the family-wise 95% one (Bonferroni,
+# two-sided, z = 3.02), else one model in twenty would miss its own 95% CI by chance alone.
+# The budget is where POMCP has converged on these models: at 2000 simulations per step
+# model 11 falls short by 8% (z = -2.7 on a second, independent set of episodes).
+FAMILY_Z = 3.02
+EPISODE_BUDGET = 10_000
+
+
 @pytest.mark.slow
 def test_episodes_on_20_random_sa_momdps_reach_the_exact_value():
     results = []
@@ -119,13 +127,13 @@ def test_episodes_on_20_random_sa_momdps_reach_the_exact_value():
         model = random_system(np.random.default_rng(1000 + i)).to_momdp()
         v_star = solve_exact(model).value
         env = np.random.default_rng(i)
-        planner = POMCP(model, sims=2000, seed=i)
+        planner = POMCP(model, sims=EPISODE_BUDGET, seed=i)
         returns = []
         for _ in range(600):
             planner.reset()
             returns.append(play_episode(model, planner, env))
         mean = float(np.mean(returns))
-        ci = 1.96 * float(np.std(returns, ddof=1)) / math.sqrt(len(returns))
+        ci = FAMILY_Z * float(np.std(returns, ddof=1)) / math.sqrt(len(returns))
         ok = abs(mean - v_star) <= max(0.02 * abs(v_star), ci)
         results.append((i, v_star, mean, ci, ok))
     for i, v_star, mean, ci, ok in results:
