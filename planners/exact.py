@@ -16,7 +16,9 @@ from __future__ import annotations
 
 import math
 import sys
+from contextlib import contextmanager
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -91,12 +93,17 @@ def _is_acyclic(model: TabularMOMDP) -> bool:
 
 
 class _BeliefTree:
-    def __init__(self, model: TabularMOMDP, horizon: int | None, decimals: int, max_nodes: int):
+    """The belief tree, solved on demand. With ``policy(x, belief, steps) -> action`` it scores
+    that policy instead of maximising (the memo then holds values, not Q arrays)."""
+
+    def __init__(self, model: TabularMOMDP, horizon: int | None, decimals: int, max_nodes: int,
+                 policy=None):
         self.m = model
         self.horizon = horizon
         self.decimals = decimals
         self.max_nodes = max_nodes
-        self.memo: dict[tuple, np.ndarray] = {}
+        self.policy = policy
+        self.memo: dict[tuple, Any] = {}
 
     def _key(self, x: int, b: np.ndarray, steps: int) -> tuple:
         left = None if self.horizon is None else self.horizon - steps
@@ -121,28 +128,38 @@ class _BeliefTree:
     def value(self, x: int, b: np.ndarray, steps: int) -> float:
         if self.m.terminal[x] or (self.horizon is not None and steps >= self.horizon):
             return 0.0
-        return float(np.max(self.q_values(x, b, steps)))
+        if self.policy is None:
+            return float(np.max(self.q_values(x, b, steps)))
+        key = self._key(x, b, steps)
+        v = self.memo.get(key)
+        if v is None:
+            self._room()
+            v = self.memo[key] = self.backup(x, b, steps, int(self.policy(x, b, steps)))
+        return v
 
     def q_values(self, x: int, b: np.ndarray, steps: int) -> np.ndarray:
         key = self._key(x, b, steps)
         q = self.memo.get(key)
-        if q is not None:
-            return q
+        if q is None:
+            self._room()
+            q = self.memo[key] = np.array([self.backup(x, b, steps, a)
+                                           for a in range(self.m.n_actions)])
+        return q
+
+    def backup(self, x: int, b: np.ndarray, steps: int, a: int) -> float:
+        """Q(x, b, a): the expected reward plus the discounted value of every next belief."""
+        reward, succ = self.successors(x, b, a)
+        future = 0.0
+        for x2, w in succ.items():
+            p = w.sum()
+            if p > 0:
+                future += p * self.value(x2, w / p, steps + 1)
+        return reward + self.m.discount * future
+
+    def _room(self) -> None:
         if len(self.memo) >= self.max_nodes:
             raise ParameterError(f"exact solver: more than {self.max_nodes} belief nodes; the "
                                  "model is too large for exact solution (use POMCP)")
-        g = self.m.discount
-        q = np.empty(self.m.n_actions)
-        for a in range(self.m.n_actions):
-            reward, succ = self.successors(x, b, a)
-            future = 0.0
-            for x2, w in succ.items():
-                p = w.sum()
-                if p > 0:
-                    future += p * self.value(x2, w / p, steps + 1)
-            q[a] = reward + g * future
-        self.memo[key] = q
-        return q
 
     def policy_tree(self, x: int, b: np.ndarray, max_depth: int | None,
                     steps: int = 0) -> PolicyNode:
@@ -160,6 +177,17 @@ class _BeliefTree:
                 continue
             node.children[x2] = (p, self.policy_tree(x2, w / p, max_depth, steps + 1))
         return node
+
+
+@contextmanager
+def _deep_recursion(depth: int):
+    """The tree is searched recursively, one frame per step: allow ``depth`` steps."""
+    old = sys.getrecursionlimit()
+    sys.setrecursionlimit(max(old, 10_000 + 4 * depth))
+    try:
+        yield
+    finally:
+        sys.setrecursionlimit(old)
 
 
 def effective_horizon(model: TabularMOMDP, horizon: int | None = None,
@@ -187,15 +215,11 @@ def solve_exact(model: TabularMOMDP, horizon: int | None = None, decimals: int =
     """Optimal value, root Q values and history-dependent policy of a small MOMDP."""
     hz = effective_horizon(model, horizon)
     tree = _BeliefTree(model, hz, decimals, max_nodes)
-    old = sys.getrecursionlimit()
-    sys.setrecursionlimit(max(old, 10_000 + 4 * (hz or model.n_obs)))
-    try:
+    with _deep_recursion(hz or model.n_obs):
         if model.terminal[model.x0]:
             q = np.zeros(model.n_actions)
         else:
             q = tree.q_values(model.x0, model.b0, 0).copy()
-    finally:
-        sys.setrecursionlimit(old)
     return ExactSolution(model=model, value=float(q.max()), q=q, first_action=int(np.argmax(q)),
                          horizon=hz, n_nodes=len(tree.memo), _solver=tree)
 
@@ -205,33 +229,9 @@ def evaluate_policy(model: TabularMOMDP, policy, horizon: int | None = None,
     """Expected return at b0 of ``policy(x, belief, steps) -> action``, computed exactly over
     the same belief tree (so a fixed policy, e.g. an MDP's, is scored in the true MOMDP)."""
     hz = effective_horizon(model, horizon)
-    memo: dict[tuple, float] = {}
-    tree = _BeliefTree(model, hz, decimals, max_nodes)
-
-    def value(x: int, b: np.ndarray, steps: int) -> float:
-        if model.terminal[x] or (hz is not None and steps >= hz):
-            return 0.0
-        key = tree._key(x, b, steps)
-        if key in memo:
-            return memo[key]
-        if len(memo) >= max_nodes:
-            raise ParameterError(f"policy evaluation: more than {max_nodes} belief nodes")
-        a = int(policy(x, b, steps))
-        reward, succ = tree.successors(x, b, a)
-        future = 0.0
-        for x2, w in succ.items():
-            p = w.sum()
-            if p > 0:
-                future += p * value(x2, w / p, steps + 1)
-        memo[key] = v = reward + model.discount * future
-        return v
-
-    old = sys.getrecursionlimit()
-    sys.setrecursionlimit(max(old, 10_000 + 4 * (hz or model.n_obs)))
-    try:
-        return value(model.x0, model.b0, 0)
-    finally:
-        sys.setrecursionlimit(old)
+    tree = _BeliefTree(model, hz, decimals, max_nodes, policy=policy)
+    with _deep_recursion(hz or model.n_obs):
+        return tree.value(model.x0, model.b0, 0)
 
 
 def format_policy(model: TabularMOMDP, node: PolicyNode, prefix: str = "",

@@ -4,7 +4,6 @@ tournament config and write its table and figure. Each experiment is a subcomman
 
 from __future__ import annotations
 
-import json
 import math
 import time
 import tomllib
@@ -121,8 +120,8 @@ def run_uav(args) -> int:
         plot_sweep,
         run_tournament,
         summarize,
-        timing,
         write_tables,
+        write_timing,
     )
 
     if args.workers is not None and args.workers < 1:
@@ -144,15 +143,10 @@ def run_uav(args) -> int:
     png = plot_sweep(rows, x="n_f", out=out / "figure6.png",
                      ylabel="petrol used (mean +- 95% CI; lower is better)",
                      title="UAV surveillance (Figure 6)")
-    split = timing(records)
-    (out / "timing.json").write_text(json.dumps({"wall_seconds_this_run": wall, **split},
-                                                indent=1) + "\n", encoding="utf-8")
+    timing_path, split_line = write_timing(records, out, wall)
     print(format_rows(fig_rows))
-    plan = sum(t["plan_seconds"] for t in split.values())
-    sim = sum(t["sim_seconds"] for t in split.values())
-    print(f"wall {wall:.1f} s this run; stored episodes: planning {plan:.1f} s, simulation "
-          f"{sim:.1f} s (summed over workers)")
-    print(f"wrote {csv_path}, {json_path}, {png}, {out / 'timing.json'}")
+    print(split_line)
+    print(f"wrote {csv_path}, {json_path}, {png}, {timing_path}")
     return 0
 
 

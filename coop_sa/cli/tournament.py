@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 import os
 import sys
 import time
@@ -56,8 +55,8 @@ def run(args) -> int:
         plot_sweep,
         run_tournament,
         summarize,
-        timing,
         write_tables,
+        write_timing,
     )
 
     # A user's own game, operator or arbiter may sit beside the config or in the cwd.
@@ -87,12 +86,7 @@ def run(args) -> int:
         written.append(plot_sweep(rows, x=x, out=out / f"{config.metric}_vs_{x}.png",
                                   ylabel=f"{config.metric} (mean +- 95% CI)",
                                   title=config.name))
-    split = timing(records)
-    (out / "timing.json").write_text(json.dumps({"wall_seconds_this_run": wall, **split},
-                                                indent=1) + "\n", encoding="utf-8")
-    plan = sum(t["plan_seconds"] for t in split.values())
-    sim = sum(t["sim_seconds"] for t in split.values())
-    print(f"wall {wall:.1f} s this run; over all stored episodes: planning {plan:.1f} s, "
-          f"simulation {sim:.1f} s (summed over workers)")
-    print("wrote " + ", ".join(str(p) for p in written + [out / "timing.json"]))
+    timing_path, split_line = write_timing(records, out, wall)
+    print(split_line)
+    print("wrote " + ", ".join(str(p) for p in written + [timing_path]))
     return 0

@@ -18,7 +18,7 @@ _WHERE = {
     "load_config": "config",
     "BACKENDS": "runner", "run_tournament": "runner", "select": "runner",
     "format_table": "stats", "mean_ci": "stats", "summarize": "stats", "timing": "stats",
-    "write_tables": "stats",
+    "write_tables": "stats", "write_timing": "stats",
     "plot_sweep": "plots",
     "EpisodeStore": "store",
 }

@@ -82,6 +82,21 @@ def timing(records: list[dict[str, Any]]) -> dict[str, dict[str, float]]:
     return out
 
 
+def write_timing(records: list[dict[str, Any]], out_dir: Path,
+                 wall_seconds: float) -> tuple[Path, str]:
+    """``timing.json`` (this run's wall time and ``timing(records)``) in out_dir, and the
+    one-line summary of the planning / simulation split that the commands print."""
+    split = timing(records)
+    path = Path(out_dir) / "timing.json"
+    path.write_text(json.dumps({"wall_seconds_this_run": wall_seconds, **split}, indent=1)
+                    + "\n", encoding="utf-8")
+    plan = sum(t["plan_seconds"] for t in split.values())
+    sim = sum(t["sim_seconds"] for t in split.values())
+    line = (f"wall {wall_seconds:.1f} s this run; over all stored episodes: planning "
+            f"{plan:.1f} s, simulation {sim:.1f} s (summed over workers)")
+    return path, line
+
+
 def _json_value(value: Any) -> Any:
     return None if isinstance(value, float) and not math.isfinite(value) else value
 
