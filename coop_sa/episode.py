@@ -47,6 +47,8 @@ class EpisodeResult:
     steps: list[Step] = field(default_factory=list)
     choices: list[int] = field(default_factory=list)
     info: dict = field(default_factory=dict)
+    terminated: bool = False     # some agent's episode ended by the game's rules
+    truncated: bool = False      # ... or was cut short (a step limit)
 
     @property
     def n_rounds(self) -> int:
@@ -97,12 +99,14 @@ def _operator_action(value: Any, agent: str, policy: Any) -> Any:
 def run_episode(env, arbiter: Arbiter, operators: dict[str, OperatorPolicy], seed: int,
                 on_step: Callable[[Step, Any], None] | None = None,
                 options: dict | None = None,
-                on_reset: Callable[[Any], None] | None = None) -> EpisodeResult:
+                on_reset: Callable[[Any], None] | None = None,
+                result: EpisodeResult | None = None) -> EpisodeResult:
     """Play one episode; ``operators`` maps agent names (``human_0``...) to policies.
 
     ``on_reset(env)`` is called right after the reset and ``on_step(step, env)`` after every
     agent's step (the recorder hooks in here). The team reward is the arbiter's cumulative
-    reward (every agent gets the same one).
+    reward (every agent gets the same one). ``result``: an empty result to fill in, for a
+    caller that needs the steps so far even if the episode raises (the recorder).
     """
     env.reset(seed=seed, options=options)
     if on_reset is not None:
@@ -126,11 +130,14 @@ def run_episode(env, arbiter: Arbiter, operators: dict[str, OperatorPolicy], see
         _call(name, operators[name], "reset", rngs[name])
         if hasattr(operators[name], "attach"):   # e.g. a person-operator finds the window
             _call(name, operators[name], "attach", env)
-    result = EpisodeResult(seed=seed, total_reward=0.0)
+    if result is None:
+        result = EpisodeResult(seed=seed, total_reward=0.0)
     choice = None
     for agent in env.agent_iter():
         obs, _, term, trunc, _ = env.last()
         if term or trunc:
+            result.terminated |= bool(term)
+            result.truncated |= bool(trunc)
             env.step(None)
             continue
         before = base.abstract_state()

@@ -156,13 +156,41 @@ def _check_summary_crc(data: bytes, path: str) -> None:
                        f"expected: {crc}, calculated: {actual}")
 
 
-def _steps_of(msg: dict, path: str) -> list[dict]:
-    """The per-step dicts of a ``/steps`` message (stored as columns)."""
+def _steps_of(msg: dict, header: dict, path: str) -> list[dict]:
+    """The per-step dicts of a ``/steps`` message (stored as columns). Format 3 stores only
+    what cannot be derived; the rest is filled in here, so every format reads the same:
+    index, round, state before (the previous state after; the header's initial state
+    first), team reward (the arbiter's) and the true profiles before and after (from the
+    start and the changes)."""
     cols = msg.get("columns")
     if not isinstance(cols, dict) or len({len(v) for v in cols.values()}) > 1:
         raise LogError(f"{path}: corrupt /steps message (columns of unequal length)")
     keys = list(cols)
-    return [dict(zip(keys, row, strict=True)) for row in zip(*cols.values(), strict=True)]
+    steps = [dict(zip(keys, row, strict=True)) for row in zip(*cols.values(), strict=True)]
+    if header.get("format") != FORMAT:
+        return steps
+    try:
+        _derive(steps, header, msg.get("privileged"))
+    except (KeyError, TypeError, ValueError, AttributeError, IndexError) as exc:
+        raise LogError(f"{path}: corrupt /steps message ({type(exc).__name__}: {exc})") from None
+    return steps
+
+
+def _derive(steps: list[dict], header: dict, privileged: dict | None) -> None:
+    """Fill in the fields format 3 does not store (see ``_steps_of``)."""
+    state, rounds = header.get("initial_state"), 0
+    changes = dict((int(i), p) for i, p in privileged["profile_changes"]) if privileged else {}
+    profiles = privileged["profiles_start"] if privileged else None
+    for i, step in enumerate(steps):
+        step["index"], step["round"] = i, rounds
+        step.setdefault("state_before", state)
+        state = step["state_after"]
+        step["reward"] = step["rewards"].get(ARBITER, 0.0)
+        rounds += step["agent"] != ARBITER
+        if privileged:
+            after = changes.get(i, profiles)
+            step["privileged"] = {"profiles_before": profiles, "profiles_after": after}
+            profiles = after
 
 
 def _episodes_from(messages: Iterable[tuple[str, dict]], path: str) -> list[EpisodeLog]:
@@ -176,7 +204,7 @@ def _episodes_from(messages: Iterable[tuple[str, dict]], path: str) -> list[Epis
             raise LogError(f"{path}: {topic} message outside an episode (no /episode before "
                            "it)")
         elif topic == "/steps":
-            current.steps.extend(_steps_of(msg, path))
+            current.steps.extend(_steps_of(msg, current.header, path))
             current.beliefs.extend(msg["beliefs"])
         elif topic == "/step":
             current.steps.append(msg)

@@ -66,6 +66,7 @@ def code_identity() -> dict[str, Any]:
     return {"coop_sa": version, "commit": commit}
 
 
+@functools.cache
 def code_version() -> str:
     """``code_identity()`` as one string, e.g. ``0.1.0+g1a2b3c4d5e6f`` (recorded per episode)."""
     ident = code_identity()
@@ -84,4 +85,5 @@ def episode_id(header: dict[str, Any]) -> str:
            "code": header.get("code_version")}
     data = orjson.dumps(key, default=str, option=orjson.OPT_SORT_KEYS
                         | orjson.OPT_SERIALIZE_NUMPY | orjson.OPT_NON_STR_KEYS)
-    return hashlib.sha256(data).hexdigest()[:20]
+    # blake2b, not sha256: the same 80 bits at a third of the cost (it is paid per episode)
+    return hashlib.blake2b(data, digest_size=10).hexdigest()

@@ -8,8 +8,8 @@ many short episodes ``per="run"`` puts a process's episodes in one file instead,
 every episode boundary (the per-file cost, ~1 ms, then goes away); a killed run then needs
 ``coop-sa logs recover`` to get its finished episodes back.
 
-Each file holds JSON messages (named JSON schemas, zstd chunks) on three channels (format 1's
-``/step`` and ``/belief`` messages are still read):
+Each file holds JSON messages (named JSON schemas, zstd chunks, written by Foxglove's SDK:
+``coop_sa.mcap_file``) on three channels (formats 1 and 2 are still read):
 
 - ``/episode``     one message: game, game arguments, level, seed, reset options, agents,
                    operators under the name they were built from (registry name, entry point
@@ -17,13 +17,16 @@ Each file holds JSON messages (named JSON schemas, zstd chunks) on three channel
                    arbiter under its label and name, a stable ``episode_id``, the code
                    version, the initial abstract state, the env's ``episode_info()`` at reset;
 - ``/steps``       one message per episode, the steps as columns: agent, action, abstract
-                   state before and after, the per-agent rewards, the team reward, the
-                   wall-clock seconds the agent took to decide (``decision_s``: a person's
-                   thinking time) and, under
-                   ``privileged`` (what a real person's log lacks), every operator's true
-                   profile before and after the step if the game has ``current_profiles()``;
-                   and the arbiter's ``belief`` at the start and after every operator step
-                   (only if the arbiter keeps one);
+                   state after the step (and before it, only where that is not the state
+                   the previous step ended in), the per-agent rewards, the wall-clock seconds
+                   the agent took to decide (``decision_s``: a person's thinking time);
+                   under ``privileged`` (what a real person's log lacks) every operator's
+                   true profile at the start and the steps where it changed, if the game
+                   has ``current_profiles()``; and the arbiter's ``belief`` at the start and
+                   after every operator step (only if the arbiter keeps one). Readers
+                   (``coop_sa.log_reader``) give back one dict per step with the derived
+                   fields too: index, round, state before, team reward, true profiles
+                   before and after;
 - ``/episode_end`` one message: return, steps, rounds, choices, whether the game terminated
                    or was truncated, ``episode_info()`` at the end. An episode the person
                    ended (closed the window, Esc) gets ``complete: false, aborted: true``
@@ -37,11 +40,9 @@ from __future__ import annotations
 
 import argparse
 import atexit
-import io
-import itertools
+import functools
 import os
 import re
-import threading
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -49,19 +50,18 @@ from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
 
-import mcap.writer
 import numpy as np
 import orjson
-import zstandard
-from mcap.writer import CompressionType, Writer
 
 from coop_sa.agents import Arbiter, OperatorPolicy
 from coop_sa.episode import ARBITER, EpisodeResult, Step, run_episode
 from coop_sa.errors import CoopSAError, SessionAborted
+from coop_sa.mcap_file import COMPRESSION, Channels, EpisodeFile, free_name
 from coop_sa.provenance import built_from, code_version, episode_id
 
-FORMAT = "coop-sa-episode/2"
-OLD_FORMATS = ("coop-sa-episode/1",)   # per-step /step and /belief messages; still read
+FORMAT = "coop-sa-episode/3"
+# still read: 1 (a /step and /belief message per step), 2 (every step field as a column)
+OLD_FORMATS = ("coop-sa-episode/1", "coop-sa-episode/2")
 PROFILE = "coop-sa"
 DEFAULT_DIR = os.environ.get("COOP_SA_LOG_DIR", "logs")   # where recordings go by default
 DEFAULT_CHUNK_SIZE = 1024 * 1024
@@ -90,6 +90,9 @@ _BELIEF = {
                    "belief": {"type": "object", "additionalProperties": _NUM}},
     "required": ["step", "belief"]}
 
+# the columns a /steps message always holds; the rest of a step is derived by the readers
+STORED_COLUMNS = ("agent", "action", "state_after", "rewards", "decision_s")
+
 # topic -> (schema name, JSON schema). Required fields are the ones the readers rely on.
 SCHEMAS: dict[str, tuple[str, dict]] = {
     "/episode": ("coop_sa.Episode", {
@@ -109,8 +112,14 @@ SCHEMAS: dict[str, tuple[str, dict]] = {
         "type": "object",
         "properties": {
             "columns": {"type": "object", "properties": {
-                k: {"type": "array", "items": v} for k, v in _STEP["properties"].items()},
-                "required": _STEP["required"]},
+                k: {"type": "array", "items": _STEP["properties"][k]}
+                for k in STORED_COLUMNS + ("state_before",)},
+                "required": list(STORED_COLUMNS)},
+            "privileged": {"type": "object", "description": "simulator truth a real log lacks",
+                           "properties": {
+                               "profiles_start": _OBJ,
+                               "profile_changes": {"type": "array", "description":
+                                                   "[step, every operator's profile after]"}}},
             "beliefs": {"type": "array", "items": _BELIEF}},
         "required": ["columns", "beliefs"]}),
     "/episode_end": ("coop_sa.EpisodeEnd", {
@@ -157,161 +166,66 @@ def dumps(obj: Any) -> bytes:
                             option=_ORJSON_OPTIONS | orjson.OPT_NON_STR_KEYS)
 
 
-class _ReusedZstd:
-    """``mcap.writer`` compresses each chunk with ``zstandard.compress``, which builds a new
-    compression context every call (about 0.1 ms, most of a short episode's recording cost);
-    this stand-in for the module reuses one context per thread and forwards the rest."""
+def steps_message(steps: list[Step], initial_state: Any, profiles: list[dict] | None,
+                  beliefs: list[dict]) -> dict:
+    """The ``/steps`` message of an episode: the steps' stored fields as columns (field ->
+    one value per step: a few list passes instead of a dict per step), the state before a
+    step only if some step did not start where the previous one ended (``initial_state``
+    for the first), the true ``profiles`` (at the reset, then after every step) as the
+    start and the changes, and the beliefs. ``log_reader`` turns it back into one dict per
+    step. Why so lean: a short episode's recording cost grows with what is written."""
+    before = [s.state_before for s in steps]
+    after = [s.state_after for s in steps]
+    columns = {"agent": [s.agent for s in steps], "action": [s.action for s in steps],
+               "state_after": after, "rewards": [s.rewards for s in steps],
+               "decision_s": [s.seconds for s in steps]}
+    try:
+        chained = before[:1] == [initial_state][:len(before)] and before[1:] == after[:-1]
+    except (ValueError, TypeError):   # states that do not compare (arrays): keep them all
+        chained = False
+    if not chained:
+        columns["state_before"] = before
+    message: dict[str, Any] = {"columns": columns, "beliefs": beliefs}
+    if profiles is not None:
+        message["privileged"] = {
+            "profiles_start": profiles[0],
+            "profile_changes": [[i, p] for i, p in enumerate(profiles[1:])
+                                if p != profiles[i]]}
+    return message
 
-    def __init__(self) -> None:
-        self._local = threading.local()
 
-    def compress(self, data: bytes) -> bytes:
-        ctx = getattr(self._local, "ctx", None)
-        if ctx is None:
-            ctx = self._local.ctx = zstandard.ZstdCompressor()
-        return ctx.compress(data)
-
-    def __getattr__(self, name: str) -> Any:
-        return getattr(zstandard, name)
-
-
-mcap.writer.zstandard = _ReusedZstd()
-
-
-def steps_message(steps: list[Step], extra: dict[str, list], beliefs: list[dict]) -> dict:
-    """The ``/steps`` message of an episode: every step's fields as columns (field -> one value
-    per step; about half the JSON of one object per step, and built in a few list passes
-    instead of a dict per step), ``extra`` columns (true profiles) and the beliefs.
-    ``log_reader`` turns the columns back into one dict per step."""
-    agents = [s.agent for s in steps]
-    rounds = list(itertools.accumulate((a != ARBITER for a in agents), initial=0))[:-1]
-    columns = {"index": list(range(len(steps))), "round": rounds, "agent": agents,
-               "action": [s.action for s in steps],
-               "state_before": [s.state_before for s in steps],
-               "state_after": [s.state_after for s in steps],
-               "rewards": [s.rewards for s in steps],
-               "reward": [s.rewards.get(ARBITER, 0.0) for s in steps],
-               "decision_s": [s.seconds for s in steps], **extra}
-    return {"columns": columns, "beliefs": beliefs}
+def _keeps_belief(arbiter: Any) -> bool:
+    """Whether ``arbiter.belief`` can be anything but None (the base class's property always
+    is None): asked once per episode instead of after every step."""
+    if "belief" in getattr(arbiter, "__dict__", {}):
+        return True
+    found = getattr(type(arbiter), "belief", None)
+    return found is not None and found is not Arbiter.belief
 
 
 _AGENT_SUFFIX = re.compile(r"_\d+$")
 
 
+@functools.lru_cache(maxsize=4096)
 def operator_of(agent: str) -> str:
     """The operator name of an agent: ``human_0`` -> ``human``."""
     return _AGENT_SUFFIX.sub("", agent)
 
 
-def _true_profiles(base: Any, operators: dict[str, OperatorPolicy]) -> dict[str, Any]:
+def _true_profiles(base: Any, info: dict, operators: dict[str, OperatorPolicy]
+                   ) -> dict[str, Any]:
     """Every operator's true profile: the game's ``current_profiles()``, else its
-    ``episode_info()['profiles']``, else the policies' ``profile`` attributes."""
+    ``episode_info()['profiles']`` (``info``), else the policies' ``profile`` attributes."""
     found: dict[str, Any] = {}
     if hasattr(base, "current_profiles"):
         found = dict(base.current_profiles())
-    elif hasattr(base, "episode_info"):
-        found = dict(base.episode_info().get("profiles", {}) or {})
+    else:
+        found = dict(info.get("profiles", {}) or {})
     out = {}
     for agent, policy in operators.items():
         op = operator_of(agent)
         out[op] = found.get(op, found.get(agent, getattr(policy, "profile", None)))
     return out
-
-
-class _Unbuffered:
-    """A file the MCAP writer writes straight to the OS: each finished chunk reaches the
-    disk (page cache) at once, so a killed process leaves every complete chunk behind for
-    ``coop-sa logs recover``. (The writer would wrap a raw file in a buffer; this does not.)"""
-
-    def __init__(self, path: Path):
-        self.raw = open(path, "wb", buffering=0)  # noqa: SIM115 - closed by close()
-
-    def write(self, data: bytes) -> int:
-        view = memoryview(data)
-        while view:
-            view = view[self.raw.write(view):]
-        return len(data)
-
-    def tell(self) -> int:
-        return self.raw.tell()
-
-    def flush(self) -> None:
-        pass
-
-    def fileno(self) -> int:
-        return self.raw.fileno()
-
-    def close(self) -> None:
-        self.raw.close()
-
-
-class _EpisodeFile:
-    """One MCAP file being written under a temporary name, or (``final`` None) into memory,
-    for a worker that sends its recordings back to the process that writes the files."""
-
-    def __init__(self, final: Path | None, chunk_size: int, compression: CompressionType,
-                 fsync: bool):
-        self.final = final
-        self.temp = final.with_name(f".{final.name}.part") if final is not None else None
-        self.fsync = fsync
-        self.stream: Any = _Unbuffered(self.temp) if final is not None else io.BytesIO()
-        self.pid = os.getpid()
-        self.writer = Writer(self.stream, chunk_size=chunk_size, compression=compression,
-                             enable_crcs=True, enable_data_crcs=True)
-        self.writer.start(profile=PROFILE, library=f"coop-sa/{FORMAT}")
-        self.channels: dict[str, int] = {}
-        for topic, (name, schema) in SCHEMAS.items():
-            sid = self.writer.register_schema(name, "jsonschema", dumps(schema))
-            self.channels[topic] = self.writer.register_channel(topic, "json", sid)
-        self.sequence = 0
-        self.last_time = 0
-
-    def add_channels(self, specs: dict[str, tuple[str, dict]]) -> None:
-        """Register more JSON channels (topic -> (schema name, JSON schema)) once per file."""
-        for topic, (name, schema) in specs.items():
-            if topic not in self.channels:
-                sid = self.writer.register_schema(name, "jsonschema", dumps(schema))
-                self.channels[topic] = self.writer.register_channel(topic, "json", sid)
-
-    def write(self, topic: str, message: dict) -> None:
-        now = max(time.time_ns(), self.last_time + 1)
-        self.last_time = now
-        self.sequence += 1
-        self.writer.add_message(self.channels[topic], log_time=now, data=dumps(message),
-                                publish_time=now, sequence=self.sequence)
-
-    def flush(self) -> None:
-        """End the chunk in progress: everything so far is on disk as complete chunks."""
-        self.writer.flush()
-        if self.fsync and self.final is not None:
-            os.fsync(self.stream.fileno())
-
-    def finish(self) -> Path | bytes:
-        """Write the summary and footer; rename to the final name (or return the bytes)."""
-        self.writer.finish()
-        if self.final is None:
-            return self.stream.getvalue()
-        if self.fsync:
-            os.fsync(self.stream.fileno())
-        self.stream.close()
-        os.replace(self.temp, self.final)
-        return self.final
-
-    def abort(self) -> None:
-        self.stream.close()
-        if self.temp is not None:
-            self.temp.unlink(missing_ok=True)
-
-
-def _free_name(folder: Path, stem: str) -> Path:
-    """``folder/stem.mcap``, or ``stem-2.mcap``... if a file (or its temporary) is there:
-    two recorders of one process in one run folder must not overwrite each other."""
-    k = 1
-    while True:
-        path = folder / (f"{stem}.mcap" if k == 1 else f"{stem}-{k}.mcap")
-        if not path.exists() and not path.with_name(f".{path.name}.part").exists():
-            return path
-        k += 1
 
 
 @dataclass
@@ -342,21 +256,23 @@ class EpisodeRecorder:
     foxglove: bool = False
     episodes_written: int = 0
     last_path: Path | None = None
-    _file: _EpisodeFile | None = field(default=None, repr=False, compare=False)
+    _file: EpisodeFile | None = field(default=None, repr=False, compare=False)
+    _channels: Channels | None = field(default=None, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         if self.run is None:
             stamp = datetime.now(UTC).strftime("%Y%m%dT%H%M%S")
             safe = re.sub(r"[^A-Za-z0-9_.-]+", "_", self.game)
             self.run = f"{stamp}-{safe}"
-        if self.compression not in ("zstd", "none"):
-            raise CoopSAError(f"compression must be 'zstd' or 'none', got {self.compression!r}")
+        if self.compression not in COMPRESSION:
+            raise CoopSAError(f"compression must be one of {sorted(COMPRESSION)}, got "
+                              f"{self.compression!r}")
         if self.per not in (*PER, "memory"):
             raise CoopSAError(f"recording per {self.per!r}: choose one of {PER}")
 
     def __getstate__(self) -> dict:
         state = dict(self.__dict__)
-        state["_file"] = None   # a worker opens its own file
+        state["_file"] = state["_channels"] = None   # a worker opens its own file
         return state
 
     def __enter__(self) -> EpisodeRecorder:
@@ -383,11 +299,17 @@ class EpisodeRecorder:
     def run_dir(self) -> Path:
         return Path(self.directory) / str(self.run)
 
-    def _open(self, seed: int) -> _EpisodeFile:
-        comp = CompressionType.ZSTD if self.compression == "zstd" else CompressionType.NONE
+    def _new_file(self, final: Path | None) -> EpisodeFile:
+        if self._channels is None or self._channels.pid != os.getpid():
+            self._channels = Channels(SCHEMAS, dumps)
+        return EpisodeFile(final, self._channels, profile=PROFILE, library=f"coop-sa/{FORMAT}",
+                           chunk_size=self.chunk_size, compression=self.compression,
+                           fsync=self.fsync and final is not None)
+
+    def _open(self, seed: int) -> EpisodeFile:
         if self.per == "memory":
             if self._file is None:
-                self._file = _EpisodeFile(None, self.chunk_size, comp, False)
+                self._file = self._new_file(None)
             return self._file
         if self.per == "run" and self._file is not None and self._file.pid == os.getpid():
             return self._file
@@ -398,26 +320,57 @@ class EpisodeRecorder:
             raise CoopSAError(f"cannot create log folder {str(run_dir)!r}: "
                               f"{exc.strerror}") from None
         if self.per == "run":
-            self._file = _EpisodeFile(_free_name(run_dir, f"run-p{os.getpid()}"),
-                                      self.chunk_size, comp, self.fsync)
+            self._file = self._new_file(free_name(run_dir, f"run-p{os.getpid()}"))
             atexit.register(self.close)
             return self._file
         stem = f"ep{self.episodes_written:05d}-s{seed}-p{os.getpid()}"
-        return _EpisodeFile(_free_name(run_dir, stem), self.chunk_size, comp, self.fsync)
+        return self._new_file(free_name(run_dir, stem))
+
+    def _header(self, env: Any, arbiter: Arbiter, operators: dict[str, OperatorPolicy],
+                seed: int, options: dict | None, meta: dict | None) -> dict:
+        """The ``/episode`` message, read right after the reset."""
+        base = env.unwrapped
+        agents = list(base.possible_agents)
+        info = dict(base.episode_info()) if hasattr(base, "episode_info") else {}
+        profiles = _true_profiles(base, info, {a: operators[a] for a in agents[1:]
+                                               if a in operators})
+        all_meta = {**self.meta, **(meta or {})}
+        ops = []
+        for a in agents[1:]:
+            source = built_from(operators.get(a))
+            ops.append({"agent": a, "operator": operator_of(a), "policy": source["name"],
+                        "source": source, "profile": profiles.get(operator_of(a))})
+        arb = built_from(arbiter)
+        label = all_meta.get("arbiter_label")
+        header = {
+            "format": FORMAT, "game": self.game, "game_args": self.game_args,
+            "level": all_meta.get("level", info.get("level")),
+            "seed": int(seed), "options": options, "episode": self.episodes_written,
+            "run": self.run, "agents": agents, "operators": ops, "profiles": profiles,
+            "arbiter": str(label) if label is not None else arb["name"],
+            "arbiter_name": arb["name"], "arbiter_label": label, "arbiter_source": arb,
+            "code_version": code_version(),
+            "initial_state": base.abstract_state(), "start_info": info, "meta": all_meta}
+        header["episode_id"] = episode_id(header)
+        return header
 
     def run_episode(self, env: Any, arbiter: Arbiter, operators: dict[str, OperatorPolicy],
                     seed: int, options: dict | None = None, meta: dict | None = None,
                     on_step: Callable[[Step, Any], None] | None = None) -> EpisodeResult:
-        """``coop_sa.episode.run_episode`` with every message recorded; returns its result."""
+        """``coop_sa.episode.run_episode`` with every message recorded; returns its result.
+
+        Per step only references are kept (the step, the true profiles, the belief after an
+        operator's step); the ``/steps`` message is built once, at the episode's end."""
         out = self._open(seed)
+        first = out.sequence + 1   # this episode's header is the file's message ``first``
         base = env.unwrapped
-        has_profiles = hasattr(base, "current_profiles")
-        state: dict[str, Any] = {"index": 0, "round": 0, "belief_started": False,
-                                 "terminated": False, "truncated": False}
-        steps: list[Step] = []     # written as one /steps message at the episode's end
+        current_profiles = getattr(base, "current_profiles", None)
+        played = EpisodeResult(seed=seed, total_reward=0.0)
+        steps = played.steps
         beliefs: list[dict] = []
-        # per-step fields a Step does not hold, as columns
-        extra: dict[str, list] = {"privileged": []} if has_profiles else {}
+        profiles: list[dict] = []   # the true profiles at the reset, then after every step
+        initial: list[Any] = []
+        keeps_belief = _keeps_belief(arbiter)
         started = time.perf_counter()
         fox = None
         if self.foxglove:
@@ -426,99 +379,71 @@ class EpisodeRecorder:
             fox = recorder_hook(out, base, arbiter)
 
         def after_reset(_env: Any) -> None:
-            agents = list(env.possible_agents)
-            profiles = _true_profiles(base, {a: operators[a] for a in agents[1:]
-                                             if a in operators})
-            info = dict(base.episode_info()) if hasattr(base, "episode_info") else {}
-            all_meta = {**self.meta, **(meta or {})}
-            ops = []
-            for a in agents[1:]:
-                source = built_from(operators.get(a))
-                ops.append({"agent": a, "operator": operator_of(a), "policy": source["name"],
-                            "source": source, "profile": profiles.get(operator_of(a))})
-            arb = built_from(arbiter)
-            label = all_meta.get("arbiter_label")
-            header = {
-                "format": FORMAT, "game": self.game, "game_args": self.game_args,
-                "level": all_meta.get("level", info.get("level")),
-                "seed": int(seed), "options": options, "episode": self.episodes_written,
-                "run": self.run, "agents": agents, "operators": ops, "profiles": profiles,
-                "arbiter": str(label) if label is not None else arb["name"],
-                "arbiter_name": arb["name"], "arbiter_label": label, "arbiter_source": arb,
-                "code_version": code_version(),
-                "initial_state": base.abstract_state(), "start_info": info, "meta": all_meta}
-            header["episode_id"] = episode_id(header)
+            header = self._header(env, arbiter, operators, seed, options, meta)
+            initial.append(header["initial_state"])
             out.write("/episode", header)
-            state["profiles"] = dict(base.current_profiles()) if has_profiles else None
-            state["header"] = True
+            if current_profiles is not None:
+                profiles.append(dict(current_profiles()))
 
         def record(step: Step, env_: Any) -> None:
-            if not state["belief_started"]:
-                state["belief_started"] = True
-                belief = arbiter.belief
+            if len(steps) == 1:   # the arbiter has been reset: its belief and the scene
+                belief = arbiter.belief if keeps_belief else None
                 if belief is not None:
                     beliefs.append({"step": -1, "state": step.state_before,
                                     "belief": dict(belief)})
-                if fox is not None:   # the scene as the episode starts
+                if fox is not None:
                     fox(-1)
-            steps.append(step)   # turned into columns once, at the end (steps_message)
-            if has_profiles:
-                now = dict(base.current_profiles())
-                extra["privileged"].append({"profiles_before": state["profiles"],
-                                            "profiles_after": now})
-                state["profiles"] = now
+            if current_profiles is not None:
+                profiles.append(dict(current_profiles()))
             if step.agent != ARBITER:
-                belief = arbiter.belief
+                belief = arbiter.belief if keeps_belief else None
                 if belief is not None:
-                    beliefs.append({"step": state["index"], "state": step.state_after,
+                    beliefs.append({"step": len(steps) - 1, "state": step.state_after,
                                     "belief": dict(belief)})
                 if fox is not None:
-                    fox(state["index"])
-                state["round"] += 1
-            state["index"] += 1
-            state["terminated"] = any(base.terminations.values())
-            state["truncated"] = any(base.truncations.values())
+                    fox(len(steps) - 1)
             if on_step is not None:
                 on_step(step, env_)
 
-        try:
-            result = run_episode(env, arbiter, operators, seed, on_step=record,
-                                 options=options, on_reset=after_reset)
-            out.write("/steps", steps_message(steps, extra, beliefs))
-            out.write("/episode_end", {
-                "total_reward": result.total_reward, "steps": len(result.steps),
-                "rounds": result.n_rounds, "choices": result.choices, "info": result.info,
-                "terminated": state["terminated"], "truncated": state["truncated"],
-                "complete": True, "wall_time_s": time.perf_counter() - started})
+        def write_rest(end: dict) -> None:
+            out.write("/steps", steps_message(steps, initial[0], profiles or None, beliefs))
+            out.write("/episode_end", {**end, "steps": len(steps),
+                                       "wall_time_s": time.perf_counter() - started})
+
+        def end_file() -> None:
             if self.per == "run":
                 out.flush()
                 self.last_path = out.temp
             elif self.per == "episode":
                 self.last_path = out.finish()
+
+        try:
+            result = run_episode(env, arbiter, operators, seed, on_step=record,
+                                 options=options, on_reset=after_reset, result=played)
         except SessionAborted:
             # the person quit: keep the episode, marked aborted, in a finished file
-            if state.get("header"):
-                out.write("/steps", steps_message(steps, extra, beliefs))
-                out.write("/episode_end", {
-                    "total_reward": sum(s.rewards.get(ARBITER, 0.0) for s in steps),
-                    "steps": state["index"], "rounds": state["round"], "complete": False,
-                    "aborted": True, "wall_time_s": time.perf_counter() - started})
+            if out.sequence >= first:   # the header is written
+                write_rest({"total_reward": sum(s.rewards.get(ARBITER, 0.0) for s in steps),
+                            "rounds": sum(s.agent != ARBITER for s in steps),
+                            "complete": False, "aborted": True})
                 self.episodes_written += 1
-            if self.per == "run":
-                out.flush()
-                self.last_path = out.temp
+                end_file()
             elif self.per == "episode":
-                self.last_path = out.finish() if state.get("header") else out.abort()
+                out.abort()
             raise
         except BaseException:
-            if self.per != "episode" and state.get("header"):  # mark it incomplete
-                out.write("/steps", steps_message(steps, extra, beliefs))
-                out.write("/episode_end", {"total_reward": 0.0, "steps": state["index"],
-                                           "rounds": state["round"], "complete": False})
+            if self.per != "episode" and out.sequence >= first:  # mark it incomplete
+                write_rest({"total_reward": 0.0, "complete": False,
+                            "rounds": sum(s.agent != ARBITER for s in steps)})
                 out.flush()
             elif self.per == "episode":
                 out.abort()
             raise
+        write_rest({"total_reward": result.total_reward, "rounds": result.n_rounds,
+                    "choices": result.choices, "info": result.info,
+                    "terminated": result.terminated, "truncated": result.truncated,
+                    "complete": True})
+        end_file()
         self.episodes_written += 1
         return result
 

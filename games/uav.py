@@ -102,7 +102,7 @@ class raw_env(Windowed, AECEnv):
         self.fatigue = NORMAL
         self.steps = self.human_steps = self.auto_steps = 0
         self.petrol = 0.0
-        self.attempts = np.zeros(n, dtype=np.int64)
+        self.attempts = [0] * n                  # photo attempts at each waypoint
         self.fatigue_trajectory: list[int] = []  # the human's fatigue before each step
         self.fatigued_at_step: int | None = None
         self.fatigued_after_human_steps: int | None = None
@@ -192,7 +192,7 @@ class raw_env(Windowed, AECEnv):
         good = 0
         if act == PHOTO:
             w = self.map.waypoint_at(self.cell)
-            m = int(self.attempts[w])
+            m = self.attempts[w]
             self.attempts[w] += 1
             q = self.human.p_good(self.fatigue) if who == HUMAN else self.auto.p_good
             if self._u_photo[w, m] < q:
@@ -242,7 +242,7 @@ class raw_env(Windowed, AECEnv):
     def episode_info(self) -> dict:
         return {
             "petrol": float(self.petrol), "steps": self.steps,
-            "photos": int(self.attempts.sum()), "good_photos": int(bin(self.mask).count("1")),
+            "photos": sum(self.attempts), "good_photos": int(bin(self.mask).count("1")),
             "human_steps": self.human_steps, "auto_steps": self.auto_steps,
             "fatigue_trajectory": "".join("NF"[f] for f in self.fatigue_trajectory),
             "fatigued_at_step": self.fatigued_at_step,
@@ -354,6 +354,6 @@ class raw_env(Windowed, AECEnv):
         """What the side panel shows as the score."""
         return {"petrol": f"{self.petrol:g}", "steps": str(self.steps),
                 "good photos": f"{bin(self.mask).count('1')} of {self.map.n_waypoints}",
-                "photo attempts": str(int(self.attempts.sum())),
+                "photo attempts": str(sum(self.attempts)),
                 "at": self.map.cell_name(self.cell)}
 

@@ -87,12 +87,54 @@ def test_counts_match_mcap_summary_with_crcs(tmp_path):
             seq = list(NonSeekingReader(f, validate_crcs=True).iter_messages())
         assert len(seq) == stats.message_count
         (batch,) = [json.loads(m.data) for _, c, m in seq if c.topic == "/steps"]
-        cols = batch["columns"]      # one list per field, one entry per step
+        cols = batch["columns"]      # one list per stored field, one entry per step
         assert len(batch["beliefs"]) == result.n_rounds + 1
-        assert list(zip(cols["agent"], cols["action"], cols["state_before"],
-                        cols["state_after"], strict=True)) == [
-            (s.agent, s.action, s.state_before, s.state_after) for s in result.steps]
-        assert [s["agent"] for s in read_log(path)[0].steps] == cols["agent"]
+        assert list(zip(cols["agent"], cols["action"], cols["state_after"], strict=True)) == [
+            (s.agent, s.action, s.state_after) for s in result.steps]
+        assert "state_before" not in cols   # every step starts where the previous one ended
+        read = read_log(path)[0].steps
+        assert [(s["agent"], s["state_before"], s["reward"]) for s in read] == [
+            (s.agent, s.state_before, s.rewards["arbiter_0"]) for s in result.steps]
+
+
+def _format2_steps(steps, profiles):
+    """What format 2 stored for each step, built straight from the Steps (the reference)."""
+    rounds, out = 0, []
+    for i, s in enumerate(steps):
+        out.append({"index": i, "round": rounds, "agent": s.agent, "action": s.action,
+                    "state_before": s.state_before, "state_after": s.state_after,
+                    "rewards": s.rewards, "reward": s.rewards.get("arbiter_0", 0.0),
+                    "decision_s": s.seconds,
+                    "privileged": {"profiles_before": profiles[i],
+                                   "profiles_after": profiles[i + 1]}})
+        rounds += s.agent != "arbiter_0"
+    return out
+
+
+@pytest.mark.parametrize("chained", [True, False])
+def test_format3_steps_read_back_as_every_field(chained):
+    """The lean /steps message (stored columns, profile changes) is read back into the
+    same per-step dicts format 2 stored in full, whether or not the states chain."""
+    from coop_sa.episode import Step
+    from coop_sa.log_reader import _steps_of
+    from coop_sa.recording import FORMAT, steps_message
+
+    rng = np.random.default_rng(3)
+    states = ["x0", "x1", "x2", "x3", "x4", "x5", "x6"]
+    steps, profiles = [], [{"human": "normal", "auto": "nominal"}]
+    for i in range(6):
+        agent = "arbiter_0" if i % 2 == 0 else "human_0"
+        before = states[i] if chained or i != 3 else "elsewhere"
+        steps.append(Step(agent=agent, action=int(rng.integers(3)), state_before=before,
+                          state_after=states[i + 1], seconds=float(rng.random()),
+                          rewards={"arbiter_0": -float(i), "human_0": -float(i),
+                                   "auto_0": 0.5}))
+        profiles.append({"human": "fatigued" if i >= 3 else "normal", "auto": "nominal"})
+    msg = json.loads(json.dumps(steps_message(steps, "x0", profiles, [])))
+    assert ("state_before" in msg["columns"]) is not chained
+    assert msg["privileged"]["profile_changes"] == [[3, profiles[4]]]
+    header = {"format": FORMAT, "initial_state": "x0"}
+    assert _steps_of(msg, header, "mem") == _format2_steps(steps, profiles)
 
 
 def test_episode_content_and_belief(tmp_path):
