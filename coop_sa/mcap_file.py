@@ -31,10 +31,14 @@ COMPRESSION = {"zstd": CompressionType.ZSTD, "lz4": CompressionType.LZ4,
                "none": CompressionType.NONE}
 
 
+ZSTD_LEVEL = 1   # level 3 (zstd's default) costs 1-2% more of a UAV episode for 2% less size
+
+
 class _ReusedZstd:
     """``mcap.writer`` compresses each chunk with ``zstandard.compress``, which builds a new
     compression context every call (about 0.1 ms, most of a short episode's recording cost);
-    this stand-in for the module reuses one context per thread and forwards the rest."""
+    this stand-in for the module reuses one context (level ``ZSTD_LEVEL``) per thread and
+    forwards the rest."""
 
     def __init__(self) -> None:
         self._local = threading.local()
@@ -42,7 +46,7 @@ class _ReusedZstd:
     def compress(self, data: bytes) -> bytes:
         ctx = getattr(self._local, "ctx", None)
         if ctx is None:
-            ctx = self._local.ctx = zstandard.ZstdCompressor()
+            ctx = self._local.ctx = zstandard.ZstdCompressor(level=ZSTD_LEVEL)
         return ctx.compress(data)
 
     def __getattr__(self, name: str) -> Any:

@@ -74,16 +74,27 @@ def code_version() -> str:
     return f"{ident['coop_sa']}" + (f"+g{commit[:12]}{commit[40:]}" if commit else "")
 
 
-def episode_id(header: dict[str, Any]) -> str:
-    """A stable id of what an episode is: game, game arguments, seed, reset options,
-    operators and arbiter (as built) and code version. Two recordings of the same episode
-    (a resumed or repeated run) get the same id, so readers can drop the copy."""
+_KEY_OPTIONS = orjson.OPT_SORT_KEYS | orjson.OPT_SERIALIZE_NUMPY | orjson.OPT_NON_STR_KEYS
+
+
+def players_key(header: dict[str, Any]) -> bytes:
+    """The part of an episode's identity a run's episodes share: game, game arguments,
+    operators and arbiter (as built) and code version."""
     key = {"game": header.get("game"), "game_args": header.get("game_args"),
-           "seed": header.get("seed"), "options": header.get("options"),
            "operators": [(o.get("agent"), o.get("source")) for o in header.get("operators", [])],
            "arbiter": [header.get("arbiter_label"), header.get("arbiter_source")],
            "code": header.get("code_version")}
-    data = orjson.dumps(key, default=str, option=orjson.OPT_SORT_KEYS
-                        | orjson.OPT_SERIALIZE_NUMPY | orjson.OPT_NON_STR_KEYS)
-    # blake2b, not sha256: the same 80 bits at a third of the cost (it is paid per episode)
-    return hashlib.blake2b(data, digest_size=10).hexdigest()
+    return orjson.dumps(key, default=str, option=_KEY_OPTIONS)
+
+
+def episode_id(header: dict[str, Any], players: bytes | None = None) -> str:
+    """A stable id of what an episode is: game, game arguments, seed, reset options,
+    operators and arbiter (as built) and code version. Two recordings of the same episode
+    (a resumed or repeated run) get the same id, so readers can drop the copy. ``players``:
+    ``players_key(header)``, for a recorder that has it already (it is paid per episode)."""
+    if players is None:
+        players = players_key(header)
+    seed = orjson.dumps([header.get("seed"), header.get("options")], default=str,
+                        option=_KEY_OPTIONS)
+    # blake2b, not sha256: the same 80 bits at a third of the cost
+    return hashlib.blake2b(players + b"\n" + seed, digest_size=10).hexdigest()

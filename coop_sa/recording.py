@@ -57,7 +57,7 @@ from coop_sa.agents import Arbiter, OperatorPolicy
 from coop_sa.episode import ARBITER, EpisodeResult, Step, run_episode
 from coop_sa.errors import CoopSAError, SessionAborted
 from coop_sa.mcap_file import COMPRESSION, Channels, EpisodeFile, free_name
-from coop_sa.provenance import built_from, code_version, episode_id
+from coop_sa.provenance import built_from, code_version, episode_id, players_key
 
 FORMAT = "coop-sa-episode/3"
 # still read: 1 (a /step and /belief message per step), 2 (every step field as a column)
@@ -258,6 +258,7 @@ class EpisodeRecorder:
     last_path: Path | None = None
     _file: EpisodeFile | None = field(default=None, repr=False, compare=False)
     _channels: Channels | None = field(default=None, repr=False, compare=False)
+    _cache: tuple | None = field(default=None, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         if self.run is None:
@@ -272,7 +273,7 @@ class EpisodeRecorder:
 
     def __getstate__(self) -> dict:
         state = dict(self.__dict__)
-        state["_file"] = state["_channels"] = None   # a worker opens its own file
+        state["_file"] = state["_channels"] = state["_cache"] = None   # a worker's own
         return state
 
     def __enter__(self) -> EpisodeRecorder:
@@ -326,32 +327,52 @@ class EpisodeRecorder:
         stem = f"ep{self.episodes_written:05d}-s{seed}-p{os.getpid()}"
         return self._new_file(free_name(run_dir, stem))
 
-    def _header(self, env: Any, arbiter: Arbiter, operators: dict[str, OperatorPolicy],
-                seed: int, options: dict | None, meta: dict | None) -> dict:
-        """The ``/episode`` message, read right after the reset."""
-        base = env.unwrapped
+    def _players(self, base: Any, arbiter: Arbiter, operators: dict[str, OperatorPolicy],
+                 label: Any) -> tuple[list[str], list[dict], dict, bytes]:
+        """The header fields a run's episodes share (agents, operators and arbiter as built,
+        their part of the episode id), worked out again only when the players change: they
+        are a good part of a short episode's recording cost."""
         agents = list(base.possible_agents)
-        info = dict(base.episode_info()) if hasattr(base, "episode_info") else {}
-        profiles = _true_profiles(base, info, {a: operators[a] for a in agents[1:]
-                                               if a in operators})
-        all_meta = {**self.meta, **(meta or {})}
+        who = (base, arbiter, label, self.game, self.game_args,
+               *(operators.get(a) for a in agents[1:]))
+        cached = self._cache
+        if cached is not None and len(cached[0]) == len(who) and all(
+                x is y for x, y in zip(cached[0], who, strict=True)):
+            return cached[1]
         ops = []
         for a in agents[1:]:
             source = built_from(operators.get(a))
             ops.append({"agent": a, "operator": operator_of(a), "policy": source["name"],
-                        "source": source, "profile": profiles.get(operator_of(a))})
+                        "source": source})
         arb = built_from(arbiter)
+        key = players_key({"game": self.game, "game_args": self.game_args, "operators": ops,
+                           "arbiter_label": label, "arbiter_source": arb,
+                           "code_version": code_version()})
+        self._cache = (who, (agents, ops, arb, key))
+        return agents, ops, arb, key
+
+    def _header(self, env: Any, arbiter: Arbiter, operators: dict[str, OperatorPolicy],
+                seed: int, options: dict | None, meta: dict | None) -> dict:
+        """The ``/episode`` message, read right after the reset."""
+        base = env.unwrapped
+        all_meta = {**self.meta, **(meta or {})} if meta else self.meta
         label = all_meta.get("arbiter_label")
+        agents, ops, arb, key = self._players(base, arbiter, operators, label)
+        info = dict(base.episode_info()) if hasattr(base, "episode_info") else {}
+        profiles = _true_profiles(base, info, {a: operators[a] for a in agents[1:]
+                                               if a in operators})
         header = {
             "format": FORMAT, "game": self.game, "game_args": self.game_args,
             "level": all_meta.get("level", info.get("level")),
             "seed": int(seed), "options": options, "episode": self.episodes_written,
-            "run": self.run, "agents": agents, "operators": ops, "profiles": profiles,
+            "run": self.run, "agents": agents,
+            "operators": [{**o, "profile": profiles.get(o["operator"])} for o in ops],
+            "profiles": profiles,
             "arbiter": str(label) if label is not None else arb["name"],
             "arbiter_name": arb["name"], "arbiter_label": label, "arbiter_source": arb,
             "code_version": code_version(),
             "initial_state": base.abstract_state(), "start_info": info, "meta": all_meta}
-        header["episode_id"] = episode_id(header)
+        header["episode_id"] = episode_id(header, key)
         return header
 
     def run_episode(self, env: Any, arbiter: Arbiter, operators: dict[str, OperatorPolicy],
