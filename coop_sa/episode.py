@@ -49,6 +49,7 @@ class EpisodeResult:
     info: dict = field(default_factory=dict)
     terminated: bool = False     # some agent's episode ended by the game's rules
     truncated: bool = False      # ... or was cut short (a step limit)
+    probes: list = field(default_factory=list)   # ``probe()`` after every step, if given
 
     @property
     def n_rounds(self) -> int:
@@ -100,13 +101,16 @@ def run_episode(env, arbiter: Arbiter, operators: dict[str, OperatorPolicy], see
                 on_step: Callable[[Step, Any], None] | None = None,
                 options: dict | None = None,
                 on_reset: Callable[[Any], None] | None = None,
-                result: EpisodeResult | None = None) -> EpisodeResult:
+                result: EpisodeResult | None = None,
+                probe: Callable[[], Any] | None = None) -> EpisodeResult:
     """Play one episode; ``operators`` maps agent names (``human_0``...) to policies.
 
     ``on_reset(env)`` is called right after the reset and ``on_step(step, env)`` after every
     agent's step (the recorder hooks in here). The team reward is the arbiter's cumulative
     reward (every agent gets the same one). ``result``: an empty result to fill in, for a
     caller that needs the steps so far even if the episode raises (the recorder).
+    ``probe()`` is called after every step and its values kept in ``result.probes``: the
+    recorder reads the true profiles so, at one call a step instead of a hook's two.
     """
     env.reset(seed=seed, options=options)
     if on_reset is not None:
@@ -158,6 +162,8 @@ def run_episode(env, arbiter: Arbiter, operators: dict[str, OperatorPolicy], see
         step = Step(agent=agent, action=action, state_before=before, state_after=after,
                     rewards=rewards, seconds=seconds)
         result.steps.append(step)
+        if probe is not None:
+            result.probes.append(probe())
         if agent != ARBITER:
             _call(ARBITER, arbiter, "observe", choice, after)
         if on_step is not None:

@@ -32,13 +32,20 @@ COMPRESSION = {"zstd": CompressionType.ZSTD, "lz4": CompressionType.LZ4,
 
 
 ZSTD_LEVEL = 1   # level 3 (zstd's default) costs 1-2% more of a UAV episode for 2% less size
+SMALL_CHUNK = 64 * 1024
+# For a chunk of one short episode (a few KB): level 1's search with 4 KB tables instead of
+# 64 KB and more. The tables are cold after an episode, so their size is the cost (45 us
+# instead of 59 us for a UAV episode's 6 KB, the same 1.64 KB out).
+_SMALL = zstandard.ZstdCompressionParameters(
+    window_log=16, hash_log=12, chain_log=12, search_log=1, min_match=5, target_length=0,
+    strategy=zstandard.STRATEGY_FAST)
 
 
 class _ReusedZstd:
     """``mcap.writer`` compresses each chunk with ``zstandard.compress``, which builds a new
     compression context every call (about 0.1 ms, most of a short episode's recording cost);
-    this stand-in for the module reuses one context (level ``ZSTD_LEVEL``) per thread and
-    forwards the rest."""
+    this stand-in for the module reuses two contexts per thread (small chunks, and the
+    rest at ``ZSTD_LEVEL``) and forwards everything else."""
 
     def __init__(self) -> None:
         self._local = threading.local()
@@ -46,8 +53,9 @@ class _ReusedZstd:
     def compress(self, data: bytes) -> bytes:
         ctx = getattr(self._local, "ctx", None)
         if ctx is None:
-            ctx = self._local.ctx = zstandard.ZstdCompressor(level=ZSTD_LEVEL)
-        return ctx.compress(data)
+            ctx = self._local.ctx = (zstandard.ZstdCompressor(compression_params=_SMALL),
+                                     zstandard.ZstdCompressor(level=ZSTD_LEVEL))
+        return ctx[len(data) > SMALL_CHUNK].compress(data)
 
     def __getattr__(self, name: str) -> Any:
         return getattr(zstandard, name)

@@ -194,6 +194,13 @@ def steps_message(steps: list[Step], initial_state: Any, profiles: list[dict] | 
     return message
 
 
+def _fresh(probed: list[dict]) -> bool:
+    """Whether the game's ``current_profiles()`` gave a new dict at every step, as it must
+    (the built-in games do): one dict handed out twice would show only the last truth.
+    Checked once per episode, cheaply, instead of copying at every step."""
+    return len(set(map(id, probed))) == len(probed)
+
+
 def _keeps_belief(arbiter: Any) -> bool:
     """Whether ``arbiter.belief`` can be anything but None (the base class's property always
     is None): asked once per episode instead of after every step."""
@@ -330,26 +337,22 @@ class EpisodeRecorder:
     def _players(self, base: Any, arbiter: Arbiter, operators: dict[str, OperatorPolicy],
                  label: Any) -> tuple[list[str], list[dict], dict, bytes]:
         """The header fields a run's episodes share (agents, operators and arbiter as built,
-        their part of the episode id), worked out again only when the players change: they
-        are a good part of a short episode's recording cost."""
-        agents = list(base.possible_agents)
-        who = (base, arbiter, label, self.game, self.game_args,
-               *(operators.get(a) for a in agents[1:]))
-        cached = self._cache
-        if cached is not None and len(cached[0]) == len(who) and all(
-                x is y for x, y in zip(cached[0], who, strict=True)):
-            return cached[1]
-        ops = []
-        for a in agents[1:]:
-            source = built_from(operators.get(a))
-            ops.append({"agent": a, "operator": operator_of(a), "policy": source["name"],
-                        "source": source})
+        their part of the episode id), worked out again only when they change (compared by
+        value: a run builds new players for every episode): they are a good part of a short
+        episode's recording cost."""
+        agents = base.possible_agents
+        sources = [built_from(operators.get(a)) for a in agents[1:]]
         arb = built_from(arbiter)
+        who = (agents, sources, arb, label, self.game, self.game_args)
+        if self._cache is not None and self._cache[0] == who:
+            return self._cache[1]
+        ops = [{"agent": a, "operator": operator_of(a), "policy": source["name"],
+                "source": source} for a, source in zip(agents[1:], sources, strict=True)]
         key = players_key({"game": self.game, "game_args": self.game_args, "operators": ops,
                            "arbiter_label": label, "arbiter_source": arb,
                            "code_version": code_version()})
-        self._cache = (who, (agents, ops, arb, key))
-        return agents, ops, arb, key
+        self._cache = (who, (list(agents), ops, arb, key))
+        return self._cache[1]
 
     def _header(self, env: Any, arbiter: Arbiter, operators: dict[str, OperatorPolicy],
                 seed: int, options: dict | None, meta: dict | None) -> dict:
@@ -407,6 +410,7 @@ class EpisodeRecorder:
                 profiles.append(dict(current_profiles()))
 
         def record(step: Step, env_: Any) -> None:
+            """Only for what the probe does not give: beliefs, the scene, the caller's hook."""
             if len(steps) == 1:   # the arbiter has been reset: its belief and the scene
                 belief = arbiter.belief if keeps_belief else None
                 if belief is not None:
@@ -414,8 +418,6 @@ class EpisodeRecorder:
                                     "belief": dict(belief)})
                 if fox is not None:
                     fox(-1)
-            if current_profiles is not None:
-                profiles.append(dict(current_profiles()))
             if step.agent != ARBITER:
                 belief = arbiter.belief if keeps_belief else None
                 if belief is not None:
@@ -427,7 +429,10 @@ class EpisodeRecorder:
                 on_step(step, env_)
 
         def write_rest(end: dict) -> None:
-            out.write("/steps", steps_message(steps, initial[0], profiles or None, beliefs))
+            truth = None   # the start, then after every step; not if the game shared a dict
+            if profiles and _fresh(played.probes):
+                truth = [profiles[0], *played.probes]
+            out.write("/steps", steps_message(steps, initial[0], truth, beliefs))
             out.write("/episode_end", {**end, "steps": len(steps),
                                        "wall_time_s": time.perf_counter() - started})
 
@@ -439,8 +444,13 @@ class EpisodeRecorder:
                 self.last_path = out.finish()
 
         try:
-            result = run_episode(env, arbiter, operators, seed, on_step=record,
-                                 options=options, on_reset=after_reset, result=played)
+            hook = record if keeps_belief or fox is not None or on_step is not None else None
+            result = run_episode(env, arbiter, operators, seed, on_step=hook, options=options,
+                                 on_reset=after_reset, result=played, probe=current_profiles)
+            if current_profiles is not None and not _fresh(played.probes):
+                raise CoopSAError(f"game {self.game!r}: current_profiles() returned the same "
+                                  "dict object at two steps; it must return a new dict at "
+                                  "every call (else the earlier steps' truth is overwritten)")
         except SessionAborted:
             # the person quit: keep the episode, marked aborted, in a finished file
             if out.sequence >= first:   # the header is written

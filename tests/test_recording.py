@@ -14,7 +14,7 @@ from coop_sa.agents import Arbiter
 from coop_sa.arbiters import AlwaysArbiter, RandomArbiter
 from coop_sa.belief import update_belief
 from coop_sa.cli import main
-from coop_sa.errors import PluginError
+from coop_sa.errors import CoopSAError, PluginError
 from coop_sa.log_reader import log_files, read_log, read_logs, replay_episode
 from coop_sa.provenance import episode_id
 from coop_sa.recording import (
@@ -359,3 +359,36 @@ def test_format_1_logs_still_read(tmp_path):
         w.finish()
     (ep,) = read_log(path)
     assert ep.complete and ep.steps[0]["agent"] == "arbiter_0" and len(ep.beliefs) == 1
+
+
+def test_true_profiles_are_read_once_a_step_and_must_be_new_dicts(tmp_path):
+    """The profiles after each step come from one ``current_profiles()`` call a step; a game
+    that hands out its own dict (so every step would show the last truth) is refused."""
+    from coop_sa.episode import run_episode
+    from games.uav import env
+    from operators.uav import UAVAuto, UAVHuman
+
+    game = env()
+    base = game.unwrapped
+    calls = []
+    real = base.current_profiles
+    base.current_profiles = lambda: calls.append(1) or real()
+    ops = {"human_0": UAVHuman(), "auto_0": UAVAuto()}
+    rec = EpisodeRecorder(tmp_path, game="uav", run="r")
+    extra, lengths = set(), set()
+    for seed in range(6):   # episodes of different lengths
+        calls.clear()
+        run_episode(game, RandomArbiter(), ops, seed=seed)
+        plain = len(calls)   # the game's own calls, if any
+        calls.clear()
+        result = rec.run_episode(game, RandomArbiter(), ops, seed=seed)
+        lengths.add(len(result.steps))
+        extra.add(len(calls) - plain - len(result.steps))
+        assert [s["privileged"]["profiles_after"] for s in read_log(rec.last_path)[-1].steps] \
+            == result.probes
+    assert len(lengths) > 1 and extra == {2}   # one call a step; the header and the start
+    shared = {"human": "normal", "auto": "nominal"}
+    base.current_profiles = lambda: shared
+    with pytest.raises(CoopSAError, match="same dict object"):
+        rec.run_episode(game, RandomArbiter(), ops, seed=7)
+    assert not list((tmp_path / "r").glob(".*"))   # the refused episode left no file
