@@ -136,6 +136,7 @@ class EpisodeFile:
         self.add_channels(channels.specs)
         self.sequence = 0   # messages written so far
         self.last_time = 0
+        self.queue: list[tuple[int, int, bytes, int]] = []
 
     def add_channels(self, specs: dict[str, tuple[str, dict]]) -> None:
         """Register more JSON channels (topic -> (schema name, JSON schema)) once per file."""
@@ -145,11 +146,20 @@ class EpisodeFile:
                 self.channels[topic] = self.writer.register_channel(topic, "json", sid)
 
     def write(self, topic: str, message: Any) -> None:
+        """Queue a message, stamped now; the queue goes to the writer in one burst when the
+        episode ends (``flush``/``finish``), so the writer's code runs once an episode, not
+        once at the reset and again at the end (every call after an episode is cache-cold).
+        Nothing is on disk between flushes either way."""
         now = max(time.time_ns(), self.last_time + 1)
         self.last_time = now
         self.sequence += 1
-        self.writer.add_message(self.channels[topic], log_time=now, data=self.dumps(message),
-                                publish_time=now, sequence=self.sequence)
+        self.queue.append((self.channels[topic], now, self.dumps(message), self.sequence))
+
+    def _drain(self) -> None:
+        add = self.writer.add_message
+        for channel, now, data, sequence in self.queue:
+            add(channel, log_time=now, data=data, publish_time=now, sequence=sequence)
+        self.queue.clear()
 
     def _failed(self, exc: OSError) -> CoopSAError:
         return CoopSAError(f"cannot write recording {str(self.temp)!r}: {exc.strerror}")
@@ -157,6 +167,7 @@ class EpisodeFile:
     def flush(self) -> None:
         """End the chunk in progress: everything so far is on disk as complete chunks."""
         try:
+            self._drain()
             self.writer.flush()
             if self.fsync and self.final is not None:
                 os.fsync(self.stream.fileno())
@@ -166,6 +177,7 @@ class EpisodeFile:
     def finish(self) -> Path | bytes:
         """Write the summary and footer; rename to the final name (or return the bytes)."""
         try:
+            self._drain()
             self.writer.finish()
             if self.final is None:
                 return self.stream.getvalue()

@@ -22,11 +22,15 @@ import orjson
 
 def built_from(obj: Any) -> dict[str, Any]:
     """The registry name and keyword arguments ``obj`` was built from (``registry.build``
-    stamps them); for an object built by hand, ``module:Class``. Wrappers with ``.inner``
-    (the tournament's timing wrapper) are looked through."""
-    while not hasattr(obj, "built_from") and hasattr(obj, "inner"):
-        obj = obj.inner
-    source = getattr(obj, "built_from", None)
+    stamps them on the instance); for an object built by hand, ``module:Class``. Wrappers
+    with ``.inner`` (the tournament's timing wrapper) are looked through. Read from the
+    instance's ``__dict__``: ``hasattr`` on a missing name raises inside, and this runs for
+    every player of every recorded episode."""
+    attrs = getattr(obj, "__dict__", None) or {}
+    while "built_from" not in attrs and "inner" in attrs:
+        obj = attrs["inner"]
+        attrs = getattr(obj, "__dict__", None) or {}
+    source = attrs.get("built_from")
     if isinstance(source, dict) and "name" in source:
         return {"name": str(source["name"]), "kwargs": dict(source.get("kwargs") or {})}
     cls = type(obj)
