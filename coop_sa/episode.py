@@ -136,6 +136,7 @@ def run_episode(env, arbiter: Arbiter, operators: dict[str, OperatorPolicy], see
             _call(name, operators[name], "attach", env)
     if result is None:
         result = EpisodeResult(seed=seed, total_reward=0.0)
+    probed = result.probes.append if probe is not None else None
     choice = None
     for agent in env.agent_iter():
         obs, _, term, trunc, _ = env.last()
@@ -162,8 +163,8 @@ def run_episode(env, arbiter: Arbiter, operators: dict[str, OperatorPolicy], see
         step = Step(agent=agent, action=action, state_before=before, state_after=after,
                     rewards=rewards, seconds=seconds)
         result.steps.append(step)
-        if probe is not None:
-            result.probes.append(probe())
+        if probed is not None:
+            probed(probe())
         if agent != ARBITER:
             _call(ARBITER, arbiter, "observe", choice, after)
         if on_step is not None:

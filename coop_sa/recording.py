@@ -195,10 +195,10 @@ def steps_message(steps: list[Step], initial_state: Any, profiles: list[dict] | 
 
 
 def _fresh(probed: list[dict]) -> bool:
-    """Whether the game's ``current_profiles()`` gave a new dict at every step, as it must
-    (the built-in games do): one dict handed out twice would show only the last truth.
-    Checked once per episode, cheaply, instead of copying at every step."""
-    return len(set(map(id, probed))) == len(probed)
+    """Whether the game's ``current_profiles()`` gave new dicts, as it must (the built-in
+    games do): a game handing out its own dict would show every step the last truth. Its
+    last two answers are compared, once per episode, instead of copying at every step."""
+    return len(probed) < 2 or probed[-1] is not probed[-2]
 
 
 def _keeps_belief(arbiter: Any) -> bool:
