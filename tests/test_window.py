@@ -201,17 +201,33 @@ def test_a_screenshot_of_the_window_shows_the_level(xdisplay):
 
 @pytest.mark.parametrize("game", ["uav", "angry-birds"])
 def test_render_test_passes_in_every_mode(xdisplay, game):
+    """PettingZoo's ``render_test`` over every render mode, with checks of our own on what
+    it renders: every image shows something (not one flat colour), every text is not empty,
+    and each mode the game declares was rendered at least once."""
     from pettingzoo.test import render_test
 
+    seen = {"rgb_array": 0, "ansi": 0}
+
+    def image(frame):
+        seen["rgb_array"] += 1
+        return bool((frame != frame[0, 0]).any())
+
+    def text(frame):
+        seen["ansi"] += 1
+        return bool(frame.strip())
+
+    checks = {"rgb_array": image, "ansi": text}
     if game == "uav":
         from games.uav import env as make
 
-        render_test(lambda render_mode: make(render_mode=render_mode, fps=60))
+        render_test(lambda render_mode: make(render_mode=render_mode, fps=60), checks)
+        assert seen["rgb_array"] > 0 and seen["ansi"] > 0
     else:
         from games.angry_birds.env import env as make
 
         render_test(lambda render_mode: make(render_mode=render_mode, level=LEVEL, fps=60,
-                                             max_shot_time=1.0))
+                                             max_shot_time=1.0), checks)
+        assert seen["rgb_array"] > 0
 
 
 def test_no_display_is_one_line_saying_how(monkeypatch, capsys):
