@@ -106,18 +106,25 @@ def drop_duplicates(episodes: Sequence[EpisodeLog]) -> tuple[list[EpisodeLog], i
 MAGIC = b"\x89MCAP0\r\n"
 
 
-def _check_magic(path: str) -> None:
-    """Fail with one clear line unless ``path`` starts like an MCAP file."""
+def read_bytes(path: str, size: int = -1) -> bytes:
+    """The first ``size`` bytes of a log file (all by default), or one ``LogError`` line:
+    missing, unreadable, or empty (nothing reached the disk before the writer stopped)."""
     try:
         with open(path, "rb") as f:
-            head = f.read(len(MAGIC))
+            data = f.read(size)
     except FileNotFoundError:
         raise LogError(f"{path}: no such file") from None
     except OSError as exc:
         raise LogError(f"{path}: cannot read: {exc.strerror}") from None
-    if not head:
+    if not data:
         raise LogError(f"{path}: empty file (nothing reached the disk before the writer "
                        "stopped)")
+    return data
+
+
+def _check_magic(path: str) -> None:
+    """Fail with one clear line unless ``path`` starts like an MCAP file."""
+    head = read_bytes(path, len(MAGIC))
     if len(head) < len(MAGIC) and MAGIC.startswith(head):
         raise LogError(f"{path}: truncated inside the MCAP magic bytes")
     if head != MAGIC:

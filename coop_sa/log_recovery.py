@@ -42,7 +42,7 @@ from mcap.records import (
 from mcap.stream_reader import breakup_chunk
 from mcap.writer import CompressionType, Writer
 
-from coop_sa.log_reader import MAGIC, read_log
+from coop_sa.log_reader import MAGIC, read_bytes, read_log
 from coop_sa.recording import FORMAT, PROFILE, SCHEMAS, LogError, dumps
 
 CHUNK, MESSAGE = 0x06, 0x05
@@ -157,16 +157,7 @@ def _resync(data: bytes, pos: int) -> int:
 def salvage(path: str | Path) -> Salvage:
     """Every chunk of ``path`` whose CRC holds, and the schemas and channels found anywhere."""
     path = str(path)
-    try:
-        with open(path, "rb") as f:
-            data = f.read()
-    except FileNotFoundError:
-        raise LogError(f"{path}: no such file") from None
-    except OSError as exc:
-        raise LogError(f"{path}: cannot read: {exc.strerror}") from None
-    if not data:
-        raise LogError(f"{path}: empty file (nothing reached the disk before the writer "
-                       "stopped)")
+    data = read_bytes(path)
     out = Salvage(magic_ok=data.startswith(MAGIC))
     pos = len(MAGIC) if out.magic_ok else _resync(data, -1)
     kept: set[int] = set()

@@ -98,31 +98,19 @@ class _WrittenAtFlush:
         os.close(self.fd)
 
 
-class Channels:
-    """The JSON channels of a recorder's files: topic -> (schema name, JSON schema), and
-    ``dumps``, which serialises the messages (and the schemas)."""
-
-    def __init__(self, schemas: dict[str, tuple[str, dict]], dumps: Callable[[Any], bytes]):
-        self.specs = dict(schemas)
-        self.dumps = dumps
-        self.pid = os.getpid()
-
-    def add(self, specs: dict[str, tuple[str, dict]]) -> None:
-        for topic, spec in specs.items():
-            self.specs.setdefault(topic, spec)
-
-
 class EpisodeFile:
     """One MCAP file written under ``.NAME.part`` and renamed to ``final`` once complete,
-    or (``final`` None) kept in memory, with its recorder's ``channels``."""
+    or (``final`` None) kept in memory. ``schemas`` maps each topic to (schema name, JSON
+    schema); messages are JSON, serialised by ``dumps``."""
 
-    def __init__(self, final: Path | None, channels: Channels, *, profile: str, library: str,
+    def __init__(self, final: Path | None, schemas: dict[str, tuple[str, dict]],
+                 dumps: Callable[[Any], bytes], *, profile: str, library: str,
                  chunk_size: int, compression: str, fsync: bool):
         self.final = final
         self.temp = final.with_name(f".{final.name}.part") if final is not None else None
         self.fsync = fsync
         self.pid = os.getpid()
-        self.dumps = channels.dumps
+        self.dumps = dumps
         try:
             self.stream: Any = io.BytesIO() if final is None else _WrittenAtFlush(self.temp)
         except OSError as exc:
@@ -133,7 +121,7 @@ class EpisodeFile:
                              enable_data_crcs=True)
         self.writer.start(profile=profile, library=library)
         self.channels: dict[str, int] = {}
-        self.add_channels(channels.specs)
+        self.add_channels(schemas)
         self.sequence = 0   # messages written so far
         self.last_time = 0
         self.queue: list[tuple[int, int, bytes, int]] = []

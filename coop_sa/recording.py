@@ -56,7 +56,7 @@ import orjson
 from coop_sa.agents import Arbiter, OperatorPolicy
 from coop_sa.episode import ARBITER, EpisodeResult, Step, run_episode
 from coop_sa.errors import CoopSAError, SessionAborted
-from coop_sa.mcap_file import COMPRESSION, Channels, EpisodeFile, free_name
+from coop_sa.mcap_file import COMPRESSION, EpisodeFile, free_name
 from coop_sa.provenance import built_from, code_version, episode_id, players_key
 
 FORMAT = "coop-sa-episode/3"
@@ -264,7 +264,6 @@ class EpisodeRecorder:
     episodes_written: int = 0
     last_path: Path | None = None
     _file: EpisodeFile | None = field(default=None, repr=False, compare=False)
-    _channels: Channels | None = field(default=None, repr=False, compare=False)
     _cache: tuple | None = field(default=None, repr=False, compare=False)
 
     def __post_init__(self) -> None:
@@ -280,7 +279,7 @@ class EpisodeRecorder:
 
     def __getstate__(self) -> dict:
         state = dict(self.__dict__)
-        state["_file"] = state["_channels"] = state["_cache"] = None   # a worker's own
+        state["_file"] = state["_cache"] = None   # a worker opens its own file
         return state
 
     def __enter__(self) -> EpisodeRecorder:
@@ -308,9 +307,7 @@ class EpisodeRecorder:
         return Path(self.directory) / str(self.run)
 
     def _new_file(self, final: Path | None) -> EpisodeFile:
-        if self._channels is None or self._channels.pid != os.getpid():
-            self._channels = Channels(SCHEMAS, dumps)
-        return EpisodeFile(final, self._channels, profile=PROFILE, library=f"coop-sa/{FORMAT}",
+        return EpisodeFile(final, SCHEMAS, dumps, profile=PROFILE, library=f"coop-sa/{FORMAT}",
                            chunk_size=self.chunk_size, compression=self.compression,
                            fsync=self.fsync and final is not None)
 
@@ -386,14 +383,12 @@ class EpisodeRecorder:
         Per step only references are kept (the step, the true profiles, the belief after an
         operator's step); the ``/steps`` message is built once, at the episode's end."""
         out = self._open(seed)
-        first = out.sequence + 1   # this episode's header is the file's message ``first``
         base = env.unwrapped
         current_profiles = getattr(base, "current_profiles", None)
         played = EpisodeResult(seed=seed, total_reward=0.0)
         steps = played.steps
         beliefs: list[dict] = []
-        profiles: list[dict] = []   # the true profiles at the reset, then after every step
-        initial: list[Any] = []
+        start: dict[str, Any] = {}   # set once the header is written: state and profiles
         keeps_belief = _keeps_belief(arbiter)
         started = time.perf_counter()
         fox = None
@@ -404,10 +399,10 @@ class EpisodeRecorder:
 
         def after_reset(_env: Any) -> None:
             header = self._header(env, arbiter, operators, seed, options, meta)
-            initial.append(header["initial_state"])
             out.write("/episode", header)
+            start["state"] = header["initial_state"]
             if current_profiles is not None:
-                profiles.append(dict(current_profiles()))
+                start["profiles"] = dict(current_profiles())
 
         def record(step: Step, env_: Any) -> None:
             """Only for what the probe does not give: beliefs, the scene, the caller's hook."""
@@ -430,9 +425,9 @@ class EpisodeRecorder:
 
         def write_rest(end: dict) -> None:
             truth = None   # the start, then after every step; not if the game shared a dict
-            if profiles and _fresh(played.probes):
-                truth = [profiles[0], *played.probes]
-            out.write("/steps", steps_message(steps, initial[0], truth, beliefs))
+            if "profiles" in start and _fresh(played.probes):
+                truth = [start["profiles"], *played.probes]
+            out.write("/steps", steps_message(steps, start["state"], truth, beliefs))
             out.write("/episode_end", {**end, "steps": len(steps),
                                        "wall_time_s": time.perf_counter() - started})
 
@@ -453,7 +448,7 @@ class EpisodeRecorder:
                                   "every call (else the earlier steps' truth is overwritten)")
         except SessionAborted:
             # the person quit: keep the episode, marked aborted, in a finished file
-            if out.sequence >= first:   # the header is written
+            if start:   # the header is written
                 write_rest({"total_reward": sum(s.rewards.get(ARBITER, 0.0) for s in steps),
                             "rounds": sum(s.agent != ARBITER for s in steps),
                             "complete": False, "aborted": True})
@@ -463,7 +458,7 @@ class EpisodeRecorder:
                 out.abort()
             raise
         except BaseException:
-            if self.per != "episode" and out.sequence >= first:  # mark it incomplete
+            if self.per != "episode" and start:  # mark it incomplete
                 write_rest({"total_reward": 0.0, "complete": False,
                             "rounds": sum(s.agent != ARBITER for s in steps)})
                 out.flush()
