@@ -22,7 +22,7 @@ from mcap.records import Channel, Message
 
 from coop_sa.episode import ARBITER
 from coop_sa.provenance import episode_id
-from coop_sa.recording import FORMAT, OLD_FORMATS, LogError, operator_of
+from coop_sa.recording import FORMAT, LEAN_FORMATS, OLD_FORMATS, LogError, operator_of
 
 # "/steps" holds an episode's steps and beliefs in one message (format 2); "/step" and
 # "/belief" are format 1's one message per step, still read.
@@ -164,17 +164,18 @@ def _check_summary_crc(data: bytes, path: str) -> None:
 
 
 def _steps_of(msg: dict, header: dict, path: str) -> list[dict]:
-    """The per-step dicts of a ``/steps`` message (stored as columns). Format 3 stores only
-    what cannot be derived; the rest is filled in here, so every format reads the same:
-    index, round, state before (the previous state after; the header's initial state
-    first), team reward (the arbiter's) and the true profiles before and after (from the
-    start and the changes)."""
+    """The per-step dicts of a ``/steps`` message (stored as columns). Formats 3 and 4
+    store only what cannot be derived; the rest is filled in here, so every format reads
+    the same: index, round, state before (the previous state after; the header's initial
+    state first), team reward (the arbiter's), the true profiles before and after (from
+    the start and the changes) and, for format 4, the decision time in seconds from the
+    stored nanoseconds."""
     cols = msg.get("columns")
     if not isinstance(cols, dict) or len({len(v) for v in cols.values()}) > 1:
         raise LogError(f"{path}: corrupt /steps message (columns of unequal length)")
     keys = list(cols)
     steps = [dict(zip(keys, row, strict=True)) for row in zip(*cols.values(), strict=True)]
-    if header.get("format") != FORMAT:
+    if header.get("format") not in LEAN_FORMATS:
         return steps
     try:
         _derive(steps, header, msg.get("privileged"))
@@ -184,7 +185,7 @@ def _steps_of(msg: dict, header: dict, path: str) -> list[dict]:
 
 
 def _derive(steps: list[dict], header: dict, privileged: dict | None) -> None:
-    """Fill in the fields format 3 does not store (see ``_steps_of``)."""
+    """Fill in the fields formats 3 and 4 do not store (see ``_steps_of``)."""
     state, rounds = header.get("initial_state"), 0
     changes = dict((int(i), p) for i, p in privileged["profile_changes"]) if privileged else {}
     profiles = privileged["profiles_start"] if privileged else None
@@ -194,6 +195,8 @@ def _derive(steps: list[dict], header: dict, privileged: dict | None) -> None:
         state = step["state_after"]
         step["reward"] = step["rewards"].get(ARBITER, 0.0)
         rounds += step["agent"] != ARBITER
+        if "decision_ns" in step:
+            step["decision_s"] = step.pop("decision_ns") / 1e9
         if privileged:
             after = changes.get(i, profiles)
             step["privileged"] = {"profiles_before": profiles, "profiles_after": after}

@@ -40,9 +40,9 @@ from mcap.records import (
     SummaryOffset,
 )
 from mcap.stream_reader import breakup_chunk
-from mcap.writer import CompressionType, Writer
 
 from coop_sa.log_reader import MAGIC, read_bytes, read_log
+from coop_sa.mcap_writer import Writer
 from coop_sa.recording import FORMAT, PROFILE, SCHEMAS, LogError, dumps
 
 CHUNK, MESSAGE = 0x06, 0x05
@@ -264,8 +264,7 @@ def _episode_messages(found: Salvage) -> tuple[list[Message], int]:
 
 def _write(found: Salvage, messages: list[Message], tmp: Path) -> None:
     with open(tmp, "wb") as f:
-        writer = Writer(f, compression=CompressionType.ZSTD, enable_crcs=True,
-                        enable_data_crcs=True)
+        writer = Writer(f.write, compression="zstd")
         writer.start(profile=PROFILE, library=f"coop-sa/{FORMAT} (recovered)")
         schema_ids = {sid: writer.register_schema(s.name, s.encoding, s.data)
                       for sid, s in found.schemas.items()}

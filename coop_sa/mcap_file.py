@@ -4,98 +4,40 @@ into memory for a worker that sends its recordings back to the process writing t
 Why a module of its own: what the recorder records (``coop_sa.recording``) is one question,
 how the bytes reach the disk cheaply and survive a kill is another. A short episode's
 recording cost is mostly per episode (its messages, and the chunk finished at its end so
-that a killed run keeps every finished episode), so this layer does each fixed piece of
-work once: the writer's records wait in memory and reach the OS in one ``write`` when the
-recorder ends an episode, and chunks are compressed with one reused zstd context.
-(Foxglove's Rust SDK writer was measured as an alternative: no faster per episode here,
-since it builds a zstd context per chunk; see docs/recording.md.)
+that a killed run keeps every finished episode), so each fixed piece of work is done once
+an episode: the messages wait in memory and go to the writer (``coop_sa.mcap_writer``) in
+one burst when the recorder ends the episode, and the file's bytes reach the OS in one
+``write``. (Foxglove's Rust SDK writer was measured as an alternative: no faster per
+episode here, since it builds a zstd context per chunk; see docs/recording.md.)
 """
 
 from __future__ import annotations
 
 import io
 import os
-import threading
 import time
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-import mcap.writer
-import zstandard
-from mcap.writer import CompressionType, Writer
-
 from coop_sa.errors import CoopSAError
+from coop_sa.mcap_writer import Writer
 
-COMPRESSION = {"zstd": CompressionType.ZSTD, "lz4": CompressionType.LZ4,
-               "none": CompressionType.NONE}
-
-
-ZSTD_LEVEL = 1   # level 3 (zstd's default) costs 1-2% more of a UAV episode for 2% less size
-SMALL_CHUNK = 64 * 1024
-# For a chunk of one short episode (a few KB): level 1's search with 4 KB tables instead of
-# 64 KB and more. The tables are cold after an episode, so their size is the cost (45 us
-# instead of 59 us for a UAV episode's 6 KB, the same 1.64 KB out).
-_SMALL = zstandard.ZstdCompressionParameters(
-    window_log=16, hash_log=12, chain_log=12, search_log=1, min_match=5, target_length=0,
-    strategy=zstandard.STRATEGY_FAST)
+COMPRESSION = ("zstd", "lz4", "none")
 
 
-class _ReusedZstd:
-    """``mcap.writer`` compresses each chunk with ``zstandard.compress``, which builds a new
-    compression context every call (about 0.1 ms, most of a short episode's recording cost);
-    this stand-in for the module reuses two contexts per thread (small chunks, and the
-    rest at ``ZSTD_LEVEL``) and forwards everything else."""
+def _write_all(fd: int) -> Callable[[bytes], None]:
+    """A sink writing to ``fd``: the bytes a flush hands over, in one ``write`` (more only
+    if the OS takes part of them). A killed process leaves everything flushed so far:
+    complete chunks only, which ``coop-sa logs recover`` restores."""
 
-    def __init__(self) -> None:
-        self._local = threading.local()
-
-    def compress(self, data: bytes) -> bytes:
-        ctx = getattr(self._local, "ctx", None)
-        if ctx is None:
-            ctx = self._local.ctx = (zstandard.ZstdCompressor(compression_params=_SMALL),
-                                     zstandard.ZstdCompressor(level=ZSTD_LEVEL))
-        return ctx[len(data) > SMALL_CHUNK].compress(data)
-
-    def __getattr__(self, name: str) -> Any:
-        return getattr(zstandard, name)
-
-
-mcap.writer.zstandard = _ReusedZstd()
-
-
-class _WrittenAtFlush:
-    """The file the MCAP writer writes to: its records (a dozen per episode) wait in memory
-    and reach the OS in one ``write`` at every ``flush``, which the writer's ``flush()`` ends
-    with, i.e. when the recorder ends an episode. A killed process leaves everything flushed
-    so far: complete chunks only, which ``coop-sa logs recover`` restores."""
-
-    def __init__(self, path: Path):
-        self.fd = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_TRUNC, 0o644)
-        self.on_disk = 0              # bytes handed to the OS
-        self.pending = bytearray()    # the bytes after them
-
-    def write(self, data: bytes) -> int:
-        self.pending += data
-        return len(data)
-
-    def tell(self) -> int:
-        return self.on_disk + len(self.pending)
-
-    def flush(self) -> None:
-        with memoryview(self.pending) as view:
+    def write(data: bytes) -> None:
+        with memoryview(data) as view:
             done = 0
             while done < len(view):
-                done += os.write(self.fd, view[done:])
-        self.on_disk += len(self.pending)
-        self.pending.clear()
+                done += os.write(fd, view[done:])
 
-    def fileno(self) -> int:
-        return self.fd
-
-    def close(self) -> None:
-        self.flush()
-        os.close(self.fd)
+    return write
 
 
 class EpisodeFile:
@@ -111,14 +53,15 @@ class EpisodeFile:
         self.fsync = fsync
         self.pid = os.getpid()
         self.dumps = dumps
-        try:
-            self.stream: Any = io.BytesIO() if final is None else _WrittenAtFlush(self.temp)
-        except OSError as exc:
-            raise CoopSAError(f"cannot write recording {str(self.temp)!r}: "
-                              f"{exc.strerror}") from None
-        self.writer = Writer(self.stream, chunk_size=chunk_size,
-                             compression=COMPRESSION[compression], enable_crcs=True,
-                             enable_data_crcs=True)
+        self.fd = -1
+        self.memory = io.BytesIO() if final is None else None
+        if self.memory is None:
+            try:
+                self.fd = os.open(self.temp, os.O_WRONLY | os.O_CREAT | os.O_TRUNC, 0o644)
+            except OSError as exc:
+                raise self._failed(exc) from None
+        sink = self.memory.write if self.memory is not None else _write_all(self.fd)
+        self.writer = Writer(sink, chunk_size=chunk_size, compression=compression)
         self.writer.start(profile=profile, library=library)
         self.channels: dict[str, int] = {}
         self.add_channels(schemas)
@@ -157,8 +100,8 @@ class EpisodeFile:
         try:
             self._drain()
             self.writer.flush()
-            if self.fsync and self.final is not None:
-                os.fsync(self.stream.fileno())
+            if self.fsync and self.fd >= 0:
+                os.fsync(self.fd)
         except OSError as exc:
             raise self._failed(exc) from None
 
@@ -167,20 +110,22 @@ class EpisodeFile:
         try:
             self._drain()
             self.writer.finish()
-            if self.final is None:
-                return self.stream.getvalue()
-            self.stream.flush()
+            if self.memory is not None:
+                return self.memory.getvalue()
             if self.fsync:
-                os.fsync(self.stream.fileno())
-            self.stream.close()
+                os.fsync(self.fd)
+            os.close(self.fd)
+            self.fd = -1
             os.replace(self.temp, self.final)
         except OSError as exc:
             raise self._failed(exc) from None
         return self.final
 
     def abort(self) -> None:
+        if self.fd >= 0:
+            os.close(self.fd)
+            self.fd = -1
         if self.temp is not None:
-            os.close(self.stream.fd)
             self.temp.unlink(missing_ok=True)
 
 

@@ -8,8 +8,8 @@ many short episodes ``per="run"`` puts a process's episodes in one file instead,
 every episode boundary (the per-file cost, ~1 ms, then goes away); a killed run then needs
 ``coop-sa logs recover`` to get its finished episodes back.
 
-Each file holds JSON messages (named JSON schemas, zstd chunks, written by Foxglove's SDK:
-``coop_sa.mcap_file``) on three channels (formats 1 and 2 are still read):
+Each file holds JSON messages (named JSON schemas, zstd chunks, written by
+``coop_sa.mcap_file``) on three channels (formats 1 to 3 are still read):
 
 - ``/episode``     one message: game, game arguments, level, seed, reset options, agents,
                    operators under the name they were built from (registry name, entry point
@@ -18,15 +18,15 @@ Each file holds JSON messages (named JSON schemas, zstd chunks, written by Foxgl
                    version, the initial abstract state, the env's ``episode_info()`` at reset;
 - ``/steps``       one message per episode, the steps as columns: agent, action, abstract
                    state after the step (and before it, only where that is not the state
-                   the previous step ended in), the per-agent rewards, the wall-clock seconds
-                   the agent took to decide (``decision_s``: a person's thinking time);
+                   the previous step ended in), the per-agent rewards, the wall-clock nanoseconds
+                   the agent took to decide (``decision_ns``: a person's thinking time);
                    under ``privileged`` (what a real person's log lacks) every operator's
                    true profile at the start and the steps where it changed, if the game
                    has ``current_profiles()``; and the arbiter's ``belief`` at the start and
                    after every operator step (only if the arbiter keeps one). Readers
                    (``coop_sa.log_reader``) give back one dict per step with the derived
                    fields too: index, round, state before, team reward, true profiles
-                   before and after;
+                   before and after, the decision time in seconds (``decision_s``);
 - ``/episode_end`` one message: return, steps, rounds, choices, whether the game terminated
                    or was truncated, ``episode_info()`` at the end. An episode the person
                    ended (closed the window, Esc) gets ``complete: false, aborted: true``
@@ -59,9 +59,11 @@ from coop_sa.errors import CoopSAError, SessionAborted
 from coop_sa.mcap_file import COMPRESSION, EpisodeFile, free_name
 from coop_sa.provenance import built_from, code_version, episode_id, players_key
 
-FORMAT = "coop-sa-episode/3"
-# still read: 1 (a /step and /belief message per step), 2 (every step field as a column)
-OLD_FORMATS = ("coop-sa-episode/1", "coop-sa-episode/2")
+FORMAT = "coop-sa-episode/4"
+# still read: 1 (a /step and /belief message per step), 2 (every step field as a column),
+# 3 (as 4, with the decision times as float seconds, ``decision_s``)
+OLD_FORMATS = ("coop-sa-episode/1", "coop-sa-episode/2", "coop-sa-episode/3")
+LEAN_FORMATS = ("coop-sa-episode/3", FORMAT)   # the stored columns only; readers derive the rest
 PROFILE = "coop-sa"
 DEFAULT_DIR = os.environ.get("COOP_SA_LOG_DIR", "logs")   # where recordings go by default
 DEFAULT_CHUNK_SIZE = 1024 * 1024
@@ -91,7 +93,8 @@ _BELIEF = {
     "required": ["step", "belief"]}
 
 # the columns a /steps message always holds; the rest of a step is derived by the readers
-STORED_COLUMNS = ("agent", "action", "state_after", "rewards", "decision_s")
+STORED_COLUMNS = ("agent", "action", "state_after", "rewards", "decision_ns")
+_COLUMN_ITEMS = {**_STEP["properties"], "decision_ns": _INT}
 
 # topic -> (schema name, JSON schema). Required fields are the ones the readers rely on.
 SCHEMAS: dict[str, tuple[str, dict]] = {
@@ -112,7 +115,7 @@ SCHEMAS: dict[str, tuple[str, dict]] = {
         "type": "object",
         "properties": {
             "columns": {"type": "object", "properties": {
-                k: {"type": "array", "items": _STEP["properties"][k]}
+                k: {"type": "array", "items": _COLUMN_ITEMS[k]}
                 for k in STORED_COLUMNS + ("state_before",)},
                 "required": list(STORED_COLUMNS)},
             "privileged": {"type": "object", "description": "simulator truth a real log lacks",
@@ -178,7 +181,8 @@ def steps_message(steps: list[Step], initial_state: Any, profiles: list[dict] | 
     after = [s.state_after for s in steps]
     columns = {"agent": [s.agent for s in steps], "action": [s.action for s in steps],
                "state_after": after, "rewards": [s.rewards for s in steps],
-               "decision_s": [s.seconds for s in steps]}
+               # whole nanoseconds: a float's 17 digits were half the compressed steps
+               "decision_ns": [int(s.seconds * 1e9) for s in steps]}
     try:
         chained = before[:1] == [initial_state][:len(before)] and before[1:] == after[:-1]
     except (ValueError, TypeError):   # states that do not compare (arrays): keep them all

@@ -97,14 +97,15 @@ def test_counts_match_mcap_summary_with_crcs(tmp_path):
             (s.agent, s.state_before, s.rewards["arbiter_0"]) for s in result.steps]
 
 
-def _format2_steps(steps, profiles):
-    """What format 2 stored for each step, built straight from the Steps (the reference)."""
+def _format2_steps(steps, profiles, seconds=None):
+    """What format 2 stored for each step, built straight from the Steps (the reference);
+    ``seconds``: the decision times as the format being read stores them."""
     rounds, out = 0, []
     for i, s in enumerate(steps):
         out.append({"index": i, "round": rounds, "agent": s.agent, "action": s.action,
                     "state_before": s.state_before, "state_after": s.state_after,
                     "rewards": s.rewards, "reward": s.rewards.get("arbiter_0", 0.0),
-                    "decision_s": s.seconds,
+                    "decision_s": s.seconds if seconds is None else seconds[i],
                     "privileged": {"profiles_before": profiles[i],
                                    "profiles_after": profiles[i + 1]}})
         rounds += s.agent != "arbiter_0"
@@ -112,9 +113,10 @@ def _format2_steps(steps, profiles):
 
 
 @pytest.mark.parametrize("chained", [True, False])
-def test_format3_steps_read_back_as_every_field(chained):
+def test_lean_steps_read_back_as_every_field(chained):
     """The lean /steps message (stored columns, profile changes) is read back into the
-    same per-step dicts format 2 stored in full, whether or not the states chain."""
+    same per-step dicts format 2 stored in full, whether or not the states chain; format 4
+    stores the decision times as whole nanoseconds, format 3 (still read) as seconds."""
     from coop_sa.episode import Step
     from coop_sa.log_reader import _steps_of
     from coop_sa.recording import FORMAT, steps_message
@@ -134,7 +136,16 @@ def test_format3_steps_read_back_as_every_field(chained):
     assert ("state_before" in msg["columns"]) is not chained
     assert msg["privileged"]["profile_changes"] == [[3, profiles[4]]]
     header = {"format": FORMAT, "initial_state": "x0"}
-    assert _steps_of(msg, header, "mem") == _format2_steps(steps, profiles)
+    whole_ns = [int(s.seconds * 1e9) / 1e9 for s in steps]
+    read = _steps_of(msg, header, "mem")
+    assert read == _format2_steps(steps, profiles, whole_ns)
+    assert all(abs(r["decision_s"] - s.seconds) < 1e-9 for r, s in zip(read, steps, strict=True))
+    # format 3: the same columns with the float seconds
+    cols = msg["columns"]
+    cols["decision_s"] = [s.seconds for s in steps]
+    del cols["decision_ns"]
+    header3 = {"format": "coop-sa-episode/3", "initial_state": "x0"}
+    assert _steps_of(msg, header3, "mem") == _format2_steps(steps, profiles)
 
 
 def test_episode_content_and_belief(tmp_path):

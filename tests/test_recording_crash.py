@@ -130,12 +130,12 @@ def test_sigkill_keeps_finished_episodes(tmp_path):
 
 def _long_episode(tmp_path) -> Path:
     game = ModelGame(max_rounds=80)
-    rec = EpisodeRecorder(tmp_path, game="model", run="long", chunk_size=500)
+    rec = EpisodeRecorder(tmp_path, game="model", run="long", chunk_size=300)
     ops = {a: ModelOperator() for a in game.operator_agents}
     # Pick a seed whose episode is long enough to span several chunks.
     for seed in range(200):
         rec.run_episode(game, RandomArbiter(), ops, seed=seed)
-        if rec.last_path.stat().st_size > 4000:
+        if len(_messages(rec.last_path)[0].chunk_indexes) >= 3:
             return rec.last_path
     raise AssertionError("no long episode")
 
