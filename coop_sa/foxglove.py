@@ -146,7 +146,8 @@ def recorder_hook(out: Any, base: Any, arbiter: Any) -> Callable[[int], None]:
     has_scene = hasattr(base, "scene_primitives")
     if not has_scene:
         specs.pop(SCENE_TOPIC)
-    out.add_channels(specs)
+    out.add_channels({topic: (name, out.dumps(schema))
+                      for topic, (name, schema) in specs.items()})
 
     def write(step: int) -> None:
         now = time.time_ns()

@@ -43,9 +43,10 @@ def _write_all(fd: int) -> Callable[[bytes], None]:
 class EpisodeFile:
     """One MCAP file written under ``.NAME.part`` and renamed to ``final`` once complete,
     or (``final`` None) kept in memory. ``schemas`` maps each topic to (schema name, JSON
-    schema); messages are JSON, serialised by ``dumps``."""
+    schema serialised: a file per episode would serialise it again each time); messages
+    are JSON, serialised by ``dumps``."""
 
-    def __init__(self, final: Path | None, schemas: dict[str, tuple[str, dict]],
+    def __init__(self, final: Path | None, schemas: dict[str, tuple[str, bytes]],
                  dumps: Callable[[Any], bytes], *, profile: str, library: str,
                  chunk_size: int, compression: str, fsync: bool):
         self.final = final
@@ -69,11 +70,12 @@ class EpisodeFile:
         self.last_time = 0
         self.queue: list[tuple[int, int, bytes, int]] = []
 
-    def add_channels(self, specs: dict[str, tuple[str, dict]]) -> None:
-        """Register more JSON channels (topic -> (schema name, JSON schema)) once per file."""
+    def add_channels(self, specs: dict[str, tuple[str, bytes]]) -> None:
+        """Register more JSON channels (topic -> (schema name, JSON schema serialised)) once
+        per file."""
         for topic, (name, schema) in specs.items():
             if topic not in self.channels:
-                sid = self.writer.register_schema(name, "jsonschema", self.dumps(schema))
+                sid = self.writer.register_schema(name, "jsonschema", schema)
                 self.channels[topic] = self.writer.register_channel(topic, "json", sid)
 
     def write(self, topic: str, message: Any) -> None:
@@ -132,9 +134,10 @@ class EpisodeFile:
 def free_name(folder: Path, stem: str) -> Path:
     """``folder/stem.mcap``, or ``stem-2.mcap``... if a file (or its temporary) is there:
     two recorders of one process in one run folder must not overwrite each other."""
-    k = 1
+    k, where = 1, str(folder)
     while True:
-        path = folder / (f"{stem}.mcap" if k == 1 else f"{stem}-{k}.mcap")
-        if not path.exists() and not path.with_name(f".{path.name}.part").exists():
-            return path
+        name = f"{stem}.mcap" if k == 1 else f"{stem}-{k}.mcap"
+        path = os.path.join(where, name)
+        if not os.path.exists(path) and not os.path.exists(os.path.join(where, f".{name}.part")):
+            return Path(path)
         k += 1

@@ -30,13 +30,10 @@ from mcap.opcode import Opcode
 from mcap.records import (
     Channel,
     ChunkIndex,
-    DataEnd,
-    Footer,
     Header,
     McapRecord,
     Schema,
     Statistics,
-    SummaryOffset,
 )
 
 MAGIC = b"\x89MCAP0\r\n"
@@ -51,7 +48,9 @@ _SMALL = zstandard.ZstdCompressionParameters(
 
 _MESSAGE = struct.Struct("<BQHIQQ")   # opcode, length, channel, sequence, log and publish time
 _MESSAGE_FIXED = 2 + 4 + 8 + 8
-_U64 = struct.Struct("<Q")
+_DATA_END = struct.Struct("<BQI")
+_SUMMARY_OFFSET = struct.Struct("<BQBQQ")   # opcode, length, group opcode, start, length
+_FOOTER = struct.Struct("<BQQQI")
 
 
 class _Compressors:
@@ -110,8 +109,8 @@ class Writer:
         self._written = 0             # bytes handed to the sink
         self._pending = bytearray()   # complete records not handed over yet
         self._crc = 0                 # of the data section so far
-        self._schemas: list[Schema] = []
-        self._channels: list[Channel] = []
+        self._schemas: list[bytes] = []    # the records, for the chunk and the summary
+        self._channels: list[bytes] = []
         self._chunk_indexes: list[tuple] = []
         self._counts: dict[int, int] = {}   # messages per channel, in order of first message
         self._messages = 0
@@ -134,19 +133,20 @@ class Writer:
         self._append(MAGIC + _packed(Header(profile, library)))
 
     def register_schema(self, name: str, encoding: str, data: bytes) -> int:
-        schema = Schema(id=len(self._schemas) + 1, data=data, encoding=encoding, name=name)
-        self._schemas.append(schema)
-        self._add_to_chunk(_packed(schema))
-        return schema.id
+        record = _packed(Schema(id=len(self._schemas) + 1, data=data, encoding=encoding,
+                                name=name))
+        self._schemas.append(record)
+        self._add_to_chunk(record)
+        return len(self._schemas)
 
     def register_channel(self, topic: str, message_encoding: str, schema_id: int,
                          metadata: dict[str, str] | None = None) -> int:
-        channel = Channel(id=len(self._channels) + 1, topic=topic,
-                          message_encoding=message_encoding, schema_id=schema_id,
-                          metadata=dict(metadata or {}))
-        self._channels.append(channel)
-        self._add_to_chunk(_packed(channel))
-        return channel.id
+        record = _packed(Channel(id=len(self._channels) + 1, topic=topic,
+                                 message_encoding=message_encoding, schema_id=schema_id,
+                                 metadata=dict(metadata or {})))
+        self._channels.append(record)
+        self._add_to_chunk(record)
+        return len(self._channels)
 
     def _add_to_chunk(self, record: bytes) -> None:
         self._chunk += record
@@ -216,16 +216,16 @@ class Writer:
         """The last chunk, the data end, the summary (schemas, channels, statistics, chunk
         indexes, empty attachment and metadata indexes, their offsets) and the footer."""
         self._end_chunk()
-        self._append(_packed(DataEnd(self._crc)))
+        self._append(_DATA_END.pack(Opcode.DATA_END, 4, self._crc))
         summary_start = self.tell()
         summary, offsets = bytearray(), []
 
-        def group(opcode: Opcode, records: list[McapRecord]) -> None:
+        def group(opcode: Opcode, records: list[McapRecord] | list[bytes]) -> None:
             begin = len(summary)
             for record in records:
-                summary.extend(_packed(record))
-            offsets.append(SummaryOffset(group_opcode=opcode, group_start=summary_start + begin,
-                                         group_length=len(summary) - begin))
+                summary.extend(record if isinstance(record, bytes) else _packed(record))
+            offsets.append(_SUMMARY_OFFSET.pack(Opcode.SUMMARY_OFFSET, 17, opcode,
+                                                summary_start + begin, len(summary) - begin))
 
         name = self._compression_name.decode()
         group(Opcode.SCHEMA, self._schemas)
@@ -244,11 +244,10 @@ class Writer:
         group(Opcode.METADATA_INDEX, [])
         offset_start = summary_start + len(summary)
         for offset in offsets:
-            summary.extend(_packed(offset))
-        crc = zlib.crc32(struct.pack("<BQQQ", Opcode.FOOTER, 8 + 8 + 4, summary_start,
-                                     offset_start), zlib.crc32(summary))
+            summary += offset
+        footer = _FOOTER.pack(Opcode.FOOTER, 8 + 8 + 4, summary_start, offset_start, 0)
+        crc = zlib.crc32(footer[:-4], zlib.crc32(summary))   # the footer up to its CRC
         self._pending += summary
-        self._pending += _packed(Footer(summary_start=summary_start,
-                                        summary_offset_start=offset_start, summary_crc=crc))
+        self._pending += footer[:-4] + struct.pack("<I", crc)
         self._pending += MAGIC
         self.flush()

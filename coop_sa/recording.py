@@ -169,6 +169,12 @@ def dumps(obj: Any) -> bytes:
                             option=_ORJSON_OPTIONS | orjson.OPT_NON_STR_KEYS)
 
 
+@functools.cache
+def _schema_json() -> dict[str, tuple[str, bytes]]:
+    """``SCHEMAS`` with each schema serialised, once per process."""
+    return {topic: (name, dumps(schema)) for topic, (name, schema) in SCHEMAS.items()}
+
+
 def steps_message(steps: list[Step], initial_state: Any, profiles: list[dict] | None,
                   beliefs: list[dict]) -> dict:
     """The ``/steps`` message of an episode: the steps' stored fields as columns (field ->
@@ -269,6 +275,7 @@ class EpisodeRecorder:
     last_path: Path | None = None
     _file: EpisodeFile | None = field(default=None, repr=False, compare=False)
     _cache: tuple | None = field(default=None, repr=False, compare=False)
+    _made: tuple | None = field(default=None, repr=False, compare=False)  # (pid, run folder)
 
     def __post_init__(self) -> None:
         if self.run is None:
@@ -283,7 +290,7 @@ class EpisodeRecorder:
 
     def __getstate__(self) -> dict:
         state = dict(self.__dict__)
-        state["_file"] = state["_cache"] = None   # a worker opens its own file
+        state["_file"] = state["_cache"] = state["_made"] = None   # a worker opens its own
         return state
 
     def __enter__(self) -> EpisodeRecorder:
@@ -311,9 +318,9 @@ class EpisodeRecorder:
         return Path(self.directory) / str(self.run)
 
     def _new_file(self, final: Path | None) -> EpisodeFile:
-        return EpisodeFile(final, SCHEMAS, dumps, profile=PROFILE, library=f"coop-sa/{FORMAT}",
-                           chunk_size=self.chunk_size, compression=self.compression,
-                           fsync=self.fsync and final is not None)
+        return EpisodeFile(final, _schema_json(), dumps, profile=PROFILE,
+                           library=f"coop-sa/{FORMAT}", chunk_size=self.chunk_size,
+                           compression=self.compression, fsync=self.fsync and final is not None)
 
     def _open(self, seed: int) -> EpisodeFile:
         if self.per == "memory":
@@ -323,11 +330,13 @@ class EpisodeRecorder:
         if self.per == "run" and self._file is not None and self._file.pid == os.getpid():
             return self._file
         run_dir = self.run_dir
-        try:
-            run_dir.mkdir(parents=True, exist_ok=True)
-        except OSError as exc:
-            raise CoopSAError(f"cannot create log folder {str(run_dir)!r}: "
-                              f"{exc.strerror}") from None
+        if self._made != (os.getpid(), run_dir):   # once, not before every episode's file
+            try:
+                run_dir.mkdir(parents=True, exist_ok=True)
+            except OSError as exc:
+                raise CoopSAError(f"cannot create log folder {str(run_dir)!r}: "
+                                  f"{exc.strerror}") from None
+            self._made = (os.getpid(), run_dir)
         if self.per == "run":
             self._file = self._new_file(free_name(run_dir, f"run-p{os.getpid()}"))
             atexit.register(self.close)
