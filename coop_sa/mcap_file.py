@@ -29,13 +29,25 @@ COMPRESSION = ("zstd", "lz4", "none")
 def _write_all(fd: int) -> Callable[[bytes], None]:
     """A sink writing to ``fd``: the bytes a flush hands over, in one ``write`` (more only
     if the OS takes part of them). A killed process leaves everything flushed so far:
-    complete chunks only, which ``coop-sa logs recover`` restores."""
+    complete chunks only, which ``coop-sa logs recover`` restores. A write that fails part
+    way (a full disk takes what fits, then refuses) is undone, so the file still ends at
+    the last complete flush and the writer, which keeps the bytes, can hand them over
+    again."""
+    offset = 0   # bytes of the file written by complete flushes
 
     def write(data: bytes) -> None:
-        with memoryview(data) as view:
-            done = 0
-            while done < len(view):
-                done += os.write(fd, view[done:])
+        nonlocal offset
+        done = 0
+        try:
+            with memoryview(data) as view:
+                while done < len(view):
+                    done += os.write(fd, view[done:])
+        except OSError:
+            if done:
+                os.ftruncate(fd, offset)
+                os.lseek(fd, offset, os.SEEK_SET)
+            raise
+        offset += done
 
     return write
 
@@ -108,7 +120,9 @@ class EpisodeFile:
             raise self._failed(exc) from None
 
     def finish(self) -> Path | bytes:
-        """Write the summary and footer; rename to the final name (or return the bytes)."""
+        """Write the summary and footer; rename to the final name (or return the bytes).
+        If that fails the file is closed and left as ``.NAME.part``, its complete chunks
+        recoverable (``abort`` deletes it)."""
         try:
             self._drain()
             self.writer.finish()
@@ -116,10 +130,13 @@ class EpisodeFile:
                 return self.memory.getvalue()
             if self.fsync:
                 os.fsync(self.fd)
-            os.close(self.fd)
-            self.fd = -1
+            fd, self.fd = self.fd, -1
+            os.close(fd)
             os.replace(self.temp, self.final)
         except OSError as exc:
+            if self.fd >= 0:
+                os.close(self.fd)
+                self.fd = -1
             raise self._failed(exc) from None
         return self.final
 

@@ -23,7 +23,6 @@ import zlib
 from collections.abc import Callable
 from typing import Any
 
-import lz4.frame
 import zstandard
 from mcap.data_stream import RecordBuilder
 from mcap.opcode import Opcode
@@ -70,7 +69,9 @@ class _Compressors:
     def get(self, name: str) -> Callable[[bytes], bytes]:
         if name == "zstd":
             return self.zstd
-        if name == "lz4":
+        if name == "lz4":   # optional in mcap's own requirements, so imported when asked for
+            import lz4.frame
+
             return lz4.frame.compress
         if name == "none":
             return _stored

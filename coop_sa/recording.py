@@ -43,6 +43,7 @@ import atexit
 import functools
 import os
 import re
+import sys
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -305,6 +306,16 @@ class EpisodeRecorder:
             f, self._file = self._file, None
             self.last_path = f.finish()
 
+    def _close_at_exit(self) -> None:
+        """``close`` at interpreter exit, where an error (a full disk) gets one line, not an
+        "Exception ignored" traceback: the command has already reported its own error."""
+        part = self._file.temp if self._file is not None else None
+        try:
+            self.close()
+        except CoopSAError as exc:
+            print(f"coop-sa: {exc}; the run's finished episodes are in {str(part)!r} "
+                  "(coop-sa logs recover restores them)", file=sys.stderr)
+
     def take(self) -> bytes | None:
         """``per="memory"``: the MCAP bytes of the episodes since the last ``take`` (None if
         there were none), for a worker that sends them to the process writing the files."""
@@ -339,7 +350,7 @@ class EpisodeRecorder:
             self._made = (os.getpid(), run_dir)
         if self.per == "run":
             self._file = self._new_file(free_name(run_dir, f"run-p{os.getpid()}"))
-            atexit.register(self.close)
+            atexit.register(self._close_at_exit)
             return self._file
         stem = f"ep{self.episodes_written:05d}-s{seed}-p{os.getpid()}"
         return self._new_file(free_name(run_dir, stem))
@@ -449,7 +460,11 @@ class EpisodeRecorder:
                 out.flush()
                 self.last_path = out.temp
             elif self.per == "episode":
-                self.last_path = out.finish()
+                try:
+                    self.last_path = out.finish()
+                except CoopSAError:
+                    out.abort()   # no half-written file left behind
+                    raise
 
         try:
             hook = record if keeps_belief or fox is not None or on_step is not None else None

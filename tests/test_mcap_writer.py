@@ -75,6 +75,46 @@ def test_zstd_file_reads_back_like_the_library_one(chunk_size):
     assert len(seen(ours)[1]) > 10   # the flushes made many chunks
 
 
+def _edges(writer, case: str) -> None:
+    """Files at the edges: empty; schemas and channels but no message; a schema that fills
+    the chunk before any message (no chunk may hold only schemas); flushes with nothing to
+    flush; a channel registered mid-file, after flushed chunks."""
+    writer.start(profile="p", library="l")
+    if case == "schemas only":
+        writer.register_channel("/a", "json", writer.register_schema("s", "jsonschema", b"{}"))
+    if case == "mid-file":
+        writer.flush()
+        big = writer.register_schema("big", "jsonschema", b"x" * 2000)
+        first = writer.register_channel("/a", "json", big)
+        writer.flush()
+        for t in range(5):
+            writer.add_message(first, log_time=t, data=b"m" * 300, publish_time=t)
+        writer.flush()
+        writer.flush()
+        writer.add_message(first, log_time=4, data=b"o" * 90, publish_time=4)
+        # registered into a chunk holding a message, and filling it: the chunk ends there
+        late = writer.register_channel("/late", "json", 0, {"why": "foxglove" * 100})
+        for t in range(5, 9):
+            writer.add_message(late if t % 2 else first, log_time=t, data=b"n" * 90,
+                               publish_time=t)
+    writer.finish()
+
+
+@pytest.mark.parametrize("compression", ["none", "lz4"])
+@pytest.mark.parametrize("case", ["empty", "schemas only", "mid-file"])
+def test_same_bytes_at_the_edges(compression, case):
+    reference = io.BytesIO()
+    _edges(LibraryWriter(reference, chunk_size=700, compression=LIBRARY[compression],
+                         enable_crcs=True, enable_data_crcs=True), case)
+    ours = bytearray()
+    _edges(Writer(ours.extend, chunk_size=700, compression=compression), case)
+    assert bytes(ours) == reference.getvalue()
+    if case == "mid-file":   # the case is what it says: several chunks, none without messages
+        summary = make_reader(io.BytesIO(bytes(ours)), validate_crcs=True).get_summary()
+        assert len(summary.chunk_indexes) >= 3
+        assert all(ci.message_index_offsets for ci in summary.chunk_indexes)
+
+
 def test_nothing_reaches_the_sink_before_a_flush():
     """What the recorder's durability rests on: the sink gets nothing between flushes, and
     at a flush complete records (the chunk, decompressed by the library's stream reader,
@@ -85,13 +125,17 @@ def test_nothing_reaches_the_sink_before_a_flush():
     w.register_channel("/a", "json", 0)
     w.add_message(1, log_time=5, data=b"{}", publish_time=5)
     assert len(out) == 0
+    for t in range(1, 50):   # chunks that fill up mid-episode wait for the flush too
+        w.add_message(1, log_time=5 + t, data=b"x" * 100_000, publish_time=5)
+    assert len(out) == 0
     w.flush()
     assert len(out) == w.tell()
     seen = []
     with pytest.raises(EndOfFile):   # no footer yet: the records end, then the bytes do
         for record in StreamReader(io.BytesIO(bytes(out))).records:
             seen.append(type(record).__name__)
-    assert seen == ["Header", "Channel", "Message", "MessageIndex"]
+    assert seen[:3] == ["Header", "Channel", "Message"] and seen.count("Message") == 50
+    assert seen[-1] == "MessageIndex"
     w.finish()
     assert bytes(out).endswith(b"\x89MCAP0\r\n")
 

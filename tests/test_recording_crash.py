@@ -38,7 +38,7 @@ SCRIPT = textwrap.dedent("""
             return 0
 
     # A long game: a <-> b, ending with probability 0.02 a step (or truncated at 60 rounds);
-    # small chunks so that an episode in flight may already have chunks on disk.
+    # small chunks, so that an episode spans several (none reaches the disk before it ends).
     t = np.array([[0.1, 0.88, 0.02], [0.88, 0.1, 0.02], [0, 0, 0]])
     ops = [OperatorModel(name=n, profiles=("only",), performance=t[None], initial=np.ones(1))
            for n in ("left", "right")]
