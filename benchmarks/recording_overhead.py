@@ -7,7 +7,7 @@ the same episodes and the same machine load. Prints one JSON line per game::
     .venv/bin/python benchmarks/recording_overhead.py --episodes 200 --ab-games 10
 
 ``model`` (the simple 2-task example sampled by the model game) is nearly free to step, so
-there the recorder's fixed cost per file (open, header, summary, footer, rename: ~0.3 ms)
+there the recorder's fixed cost per file (open, header, summary, footer, rename: ~0.2 ms)
 dominates; ``uav`` and ``angry-birds`` are the games people record (with a random arbiter);
 ``uav-pomcp`` plays the UAV game with the MOMDP-POMCP arbiter of the Figure 6 experiment.
 ``--per run`` measures the one-file-per-run mode, which has no per-file cost. Results and

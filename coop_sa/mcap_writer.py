@@ -6,9 +6,10 @@ episode must end its chunk so that a killed run keeps it, and for a 50-step UAV 
 that record building was 0.07 ms of the recorder's 0.2 ms (docs/recording.md, "Cost").
 This writer writes the same bytes as the library's ``Writer(enable_crcs=True,
 enable_data_crcs=True)`` with its default indexes, given the same chunk compression (a
-test compares the two byte for byte); the records written once per file (header, schemas,
-channels, the summary, the footer) are serialised by the library's own record classes.
-Reading stays with the library (``mcap.reader``).
+test compares the two byte for byte). The records of variable layout written once per
+file or per chunk index (header, schemas, channels, statistics, chunk indexes) are
+serialised by the library's own record classes; reading stays with the library
+(``mcap.reader``).
 
 Chunks are compressed with zstd contexts reused for the life of the process (the library
 builds one per chunk, about 0.1 ms): small tables for chunks up to ``SMALL_CHUNK``, which

@@ -5,7 +5,7 @@ Why one file per episode (the default): a file is written under a hidden tempora
 footer is written, so a killed process loses at most the episode in flight, every finished
 episode is a complete, CRC-checked MCAP file, and parallel workers never share a file. For
 many short episodes ``per="run"`` puts a process's episodes in one file instead, flushed at
-every episode boundary (the per-file cost, ~1 ms, then goes away); a killed run then needs
+every episode boundary (the per-file cost, ~0.2 ms, then goes away); a killed run then needs
 ``coop-sa logs recover`` to get its finished episodes back.
 
 Each file holds JSON messages (named JSON schemas, zstd chunks, written by
@@ -38,7 +38,6 @@ The seed, the reset options and every action are enough to replay an episode exa
 
 from __future__ import annotations
 
-import argparse
 import atexit
 import functools
 import os
@@ -511,31 +510,3 @@ def run_recorded(recorder: EpisodeRecorder | None, env: Any, arbiter: Arbiter,
         return run_episode(env, arbiter, operators, seed, on_step=on_step, options=options)
     return recorder.run_episode(env, arbiter, operators, seed, options=options, meta=meta,
                                 on_step=on_step)
-
-
-# command-line helpers --------------------------------------------------------------------
-def add_record_arguments(parser: argparse.ArgumentParser) -> None:
-    """Add ``--record DIR`` (default ``logs``) and ``--no-record`` to a command."""
-    group = parser.add_argument_group("recording")
-    group.add_argument("--record", metavar="DIR", default=DEFAULT_DIR,
-                       help=f"folder for the MCAP recordings (default: {DEFAULT_DIR}/)")
-    group.add_argument("--no-record", action="store_true",
-                       help="do not record the episodes")
-    group.add_argument("--foxglove", action="store_true",
-                       help="also record channels for Foxglove's viewer: the scene of every "
-                            "step (foxglove.SceneUpdate) and the belief as a plot")
-    group.add_argument("--record-per", choices=PER, default="episode",
-                       help="one MCAP file per episode or one per run and process (default "
-                            "for this command: %(default)s)")
-
-
-def recorder_from_args(args: argparse.Namespace, game: str, game_args: dict | None = None,
-                       meta: dict | None = None, run: str | None = None
-                       ) -> EpisodeRecorder | None:
-    """The recorder the parsed ``--record`` / ``--no-record`` options ask for (None: off)."""
-    if getattr(args, "no_record", False):
-        return None
-    return EpisodeRecorder(directory=getattr(args, "record", DEFAULT_DIR), game=game,
-                           game_args=dict(game_args or {}), meta=dict(meta or {}), run=run,
-                           per=getattr(args, "record_per", "episode"),
-                           foxglove=getattr(args, "foxglove", False))

@@ -14,6 +14,7 @@ from coop_sa.agents import Arbiter
 from coop_sa.arbiters import AlwaysArbiter, RandomArbiter
 from coop_sa.belief import update_belief
 from coop_sa.cli import main
+from coop_sa.cli.record_options import add_record_arguments, recorder_from_args
 from coop_sa.errors import CoopSAError, PluginError
 from coop_sa.log_reader import log_files, read_log, read_logs, replay_episode
 from coop_sa.provenance import episode_id
@@ -22,8 +23,6 @@ from coop_sa.recording import (
     SCHEMAS,
     EpisodeRecorder,
     LogError,
-    add_record_arguments,
-    recorder_from_args,
     run_recorded,
 )
 from games.model_game import ModelGame, ModelOperator

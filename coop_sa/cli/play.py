@@ -17,11 +17,12 @@ from typing import Any
 import numpy as np
 
 from coop_sa import registry
+from coop_sa.cli.record_options import add_record_arguments, recorder_from_args
 from coop_sa.episode import mismatch_summary
 from coop_sa.errors import ParameterError, SessionAborted
 from coop_sa.limits import seed_argument
 from coop_sa.provenance import built_from
-from coop_sa.recording import add_record_arguments, recorder_from_args, run_recorded
+from coop_sa.recording import run_recorded
 
 ALIASES = {"known": "known_0", "unknown": "unknown_0"}
 
