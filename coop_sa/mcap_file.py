@@ -5,9 +5,8 @@ Why a module of its own: what the recorder records (``coop_sa.recording``) is on
 how the bytes reach the disk cheaply and survive a kill is another. A short episode's
 recording cost is mostly per episode (its messages, and the chunk finished at its end so
 that a killed run keeps every finished episode), so each fixed piece of work is done once
-an episode: the messages wait in memory and go to the writer (``coop_sa.mcap_writer``) in
-one burst when the recorder ends the episode, and the file's bytes reach the OS in one
-``write``. (Foxglove's Rust SDK writer was measured as an alternative: no faster per
+an episode: the writer (``coop_sa.mcap_writer``) keeps the records in memory until the
+recorder ends the episode, and then they reach the OS in one ``write``. (Foxglove's Rust SDK writer was measured as an alternative: no faster per
 episode here, since it builds a zstd context per chunk; see docs/recording.md.)
 """
 
@@ -23,31 +22,17 @@ from typing import Any
 from coop_sa.errors import CoopSAError
 from coop_sa.mcap_writer import Writer
 
-COMPRESSION = ("zstd", "lz4", "none")
-
 
 def _write_all(fd: int) -> Callable[[bytes], None]:
     """A sink writing to ``fd``: the bytes a flush hands over, in one ``write`` (more only
     if the OS takes part of them). A killed process leaves everything flushed so far:
-    complete chunks only, which ``coop-sa logs recover`` restores. A write that fails part
-    way (a full disk takes what fits, then refuses) is undone, so the file still ends at
-    the last complete flush and the writer, which keeps the bytes, can hand them over
-    again."""
-    offset = 0   # bytes of the file written by complete flushes
+    complete chunks only, which ``coop-sa logs recover`` restores."""
 
     def write(data: bytes) -> None:
-        nonlocal offset
-        done = 0
-        try:
-            with memoryview(data) as view:
-                while done < len(view):
-                    done += os.write(fd, view[done:])
-        except OSError:
-            if done:
-                os.ftruncate(fd, offset)
-                os.lseek(fd, offset, os.SEEK_SET)
-            raise
-        offset += done
+        with memoryview(data) as view:
+            done = 0
+            while done < len(view):
+                done += os.write(fd, view[done:])
 
     return write
 
@@ -72,7 +57,8 @@ class EpisodeFile:
             try:
                 self.fd = os.open(self.temp, os.O_WRONLY | os.O_CREAT | os.O_TRUNC, 0o644)
             except OSError as exc:
-                raise self._failed(exc) from None
+                raise CoopSAError(f"cannot write recording {str(self.temp)!r}: "
+                                  f"{exc.strerror}") from None
         sink = self.memory.write if self.memory is not None else _write_all(self.fd)
         self.writer = Writer(sink, chunk_size=chunk_size, compression=compression)
         self.writer.start(profile=profile, library=library)
@@ -80,7 +66,6 @@ class EpisodeFile:
         self.add_channels(schemas)
         self.sequence = 0   # messages written so far
         self.last_time = 0
-        self.queue: list[tuple[int, int, bytes, int]] = []
 
     def add_channels(self, specs: dict[str, tuple[str, bytes]]) -> None:
         """Register more JSON channels (topic -> (schema name, JSON schema serialised)) once
@@ -91,28 +76,31 @@ class EpisodeFile:
                 self.channels[topic] = self.writer.register_channel(topic, "json", sid)
 
     def write(self, topic: str, message: Any) -> None:
-        """Queue a message, stamped now; the queue goes to the writer in one burst when the
-        episode ends (``flush``/``finish``), so the writer's code runs once an episode, not
-        once at the reset and again at the end (every call after an episode is cache-cold).
-        Nothing is on disk between flushes either way."""
+        """Add a message, stamped now. The writer keeps it in memory until ``flush`` or
+        ``finish`` (the episode's end): nothing is on disk between flushes."""
         now = max(time.time_ns(), self.last_time + 1)
         self.last_time = now
         self.sequence += 1
-        self.queue.append((self.channels[topic], now, self.dumps(message), self.sequence))
-
-    def _drain(self) -> None:
-        add = self.writer.add_message
-        for channel, now, data, sequence in self.queue:
-            add(channel, log_time=now, data=data, publish_time=now, sequence=sequence)
-        self.queue.clear()
+        self.writer.add_message(self.channels[topic], log_time=now, data=self.dumps(message),
+                                publish_time=now, sequence=self.sequence)
 
     def _failed(self, exc: OSError) -> CoopSAError:
+        """The one-line error of a failed write. A write that failed part way (a full disk
+        takes what fits, then refuses) is cut off again, so the file still ends at the last
+        complete flush; the writer keeps those bytes and hands them over at the next one."""
+        if self.fd >= 0:
+            os.ftruncate(self.fd, self.writer.flushed)
+            os.lseek(self.fd, self.writer.flushed, os.SEEK_SET)
         return CoopSAError(f"cannot write recording {str(self.temp)!r}: {exc.strerror}")
+
+    def _close(self) -> None:
+        if self.fd >= 0:
+            fd, self.fd = self.fd, -1
+            os.close(fd)
 
     def flush(self) -> None:
         """End the chunk in progress: everything so far is on disk as complete chunks."""
         try:
-            self._drain()
             self.writer.flush()
             if self.fsync and self.fd >= 0:
                 os.fsync(self.fd)
@@ -124,26 +112,21 @@ class EpisodeFile:
         If that fails the file is closed and left as ``.NAME.part``, its complete chunks
         recoverable (``abort`` deletes it)."""
         try:
-            self._drain()
             self.writer.finish()
             if self.memory is not None:
                 return self.memory.getvalue()
             if self.fsync:
                 os.fsync(self.fd)
-            fd, self.fd = self.fd, -1
-            os.close(fd)
+            self._close()
             os.replace(self.temp, self.final)
         except OSError as exc:
-            if self.fd >= 0:
-                os.close(self.fd)
-                self.fd = -1
-            raise self._failed(exc) from None
+            error = self._failed(exc)
+            self._close()
+            raise error from None
         return self.final
 
     def abort(self) -> None:
-        if self.fd >= 0:
-            os.close(self.fd)
-            self.fd = -1
+        self._close()
         if self.temp is not None:
             self.temp.unlink(missing_ok=True)
 

@@ -46,6 +46,8 @@ _SMALL = zstandard.ZstdCompressionParameters(
     window_log=16, hash_log=12, chain_log=12, search_log=1, min_match=5, target_length=0,
     strategy=zstandard.STRATEGY_FAST)
 
+COMPRESSION = ("zstd", "lz4", "none")   # the chunk compressions ``Writer`` takes by name
+
 _MESSAGE = struct.Struct("<BQHIQQ")   # opcode, length, channel, sequence, log and publish time
 _MESSAGE_FIXED = 2 + 4 + 8 + 8
 _DATA_END = struct.Struct("<BQI")
@@ -130,6 +132,11 @@ class Writer:
 
     def tell(self) -> int:
         return self._written + len(self._pending)
+
+    @property
+    def flushed(self) -> int:
+        """Bytes the sink has taken (all of every flush that returned)."""
+        return self._written
 
     def start(self, profile: str = "", library: str = "") -> None:
         self._append(MAGIC + _packed(Header(profile, library)))
@@ -222,25 +229,25 @@ class Writer:
         summary_start = self.tell()
         summary, offsets = bytearray(), []
 
-        def group(opcode: Opcode, records: list[McapRecord] | list[bytes]) -> None:
+        def group(opcode: Opcode, records: list[bytes]) -> None:
             begin = len(summary)
             for record in records:
-                summary.extend(record if isinstance(record, bytes) else _packed(record))
+                summary.extend(record)
             offsets.append(_SUMMARY_OFFSET.pack(Opcode.SUMMARY_OFFSET, 17, opcode,
                                                 summary_start + begin, len(summary) - begin))
 
         name = self._compression_name.decode()
         group(Opcode.SCHEMA, self._schemas)
         group(Opcode.CHANNEL, self._channels)
-        group(Opcode.STATISTICS, [Statistics(
+        group(Opcode.STATISTICS, [_packed(Statistics(
             message_count=self._messages, schema_count=len(self._schemas),
             channel_count=len(self._channels), attachment_count=0, metadata_count=0,
             chunk_count=len(self._chunk_indexes), message_start_time=self._first,
-            message_end_time=self._last, channel_message_counts=self._counts)])
-        group(Opcode.CHUNK_INDEX, [ChunkIndex(
+            message_end_time=self._last, channel_message_counts=self._counts))])
+        group(Opcode.CHUNK_INDEX, [_packed(ChunkIndex(
             message_start_time=t0, message_end_time=t1, chunk_start_offset=at,
             chunk_length=length, message_index_offsets=index, message_index_length=index_length,
-            compression=name, compressed_size=packed, uncompressed_size=size)
+            compression=name, compressed_size=packed, uncompressed_size=size))
             for t0, t1, at, length, index, index_length, packed, size in self._chunk_indexes])
         group(Opcode.ATTACHMENT_INDEX, [])
         group(Opcode.METADATA_INDEX, [])

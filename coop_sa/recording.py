@@ -56,7 +56,8 @@ import orjson
 from coop_sa.agents import Arbiter, OperatorPolicy
 from coop_sa.episode import ARBITER, EpisodeResult, Step, run_episode
 from coop_sa.errors import CoopSAError, SessionAborted
-from coop_sa.mcap_file import COMPRESSION, EpisodeFile, free_name
+from coop_sa.mcap_file import EpisodeFile, free_name
+from coop_sa.mcap_writer import COMPRESSION
 from coop_sa.provenance import built_from, code_version, episode_id, players_key
 
 FORMAT = "coop-sa-episode/4"
