@@ -61,11 +61,11 @@ def angry_birds_case():
                                               "unknown_0": RandomPlayer()}, None
 
 
-def _timed(play, *args, **kwargs) -> tuple[float, float]:
-    """(wall seconds, CPU seconds of this process) of one call."""
+def _timed(play, *args, **kwargs) -> tuple[float, float, int]:
+    """(wall seconds, CPU seconds of this process, steps played) of one episode."""
     t, c = time.perf_counter(), time.process_time()
-    play(*args, **kwargs)
-    return time.perf_counter() - t, time.process_time() - c
+    result = play(*args, **kwargs)
+    return time.perf_counter() - t, time.process_time() - c, len(result.steps)
 
 
 def measure(name, game, operators, arbiter, episodes: int, seed: int, per: str,
@@ -94,11 +94,11 @@ def measure(name, game, operators, arbiter, episodes: int, seed: int, per: str,
                 runs_rec.append(_timed(rec.run_episode, game, arb, ops, seed=s))
                 if per == "episode":
                     sizes.append(rec.last_path.stat().st_size)
-            plain.append(min(w for w, _ in runs_plain))
-            recorded.append(min(w for w, _ in runs_rec))
-            cpu_plain.append(min(c for _, c in runs_plain))
-            cpu_rec.append(min(c for _, c in runs_rec))
-            steps += len(run_episode(game, arb, ops, seed=s).steps)
+            plain.append(min(w for w, _, _ in runs_plain))
+            recorded.append(min(w for w, _, _ in runs_rec))
+            cpu_plain.append(min(c for _, c, _ in runs_plain))
+            cpu_rec.append(min(c for _, c, _ in runs_rec))
+            steps += runs_plain[-1][2]
         rec.close()
         if per == "run":
             sizes.append(rec.last_path.stat().st_size / (repeats * episodes + 1))

@@ -65,10 +65,14 @@ def scene_schema() -> dict:
     return json.loads((_SCHEMA_DIR / "SceneUpdate.json").read_text(encoding="utf-8"))
 
 
-def channels() -> dict[str, tuple[str, dict]]:
-    """topic -> (schema name, JSON schema) of the Foxglove channels."""
-    return {SCENE_TOPIC: ("foxglove.SceneUpdate", scene_schema()),
-            BELIEF_TOPIC: ("coop_sa.BeliefPlot", BELIEF_SCHEMA)}
+@cache
+def _channels() -> dict[str, tuple[str, bytes]]:
+    """topic -> (schema name, JSON schema serialised) of the Foxglove channels, once per
+    process (the scene schema is 37 KB)."""
+    from coop_sa.recording import dumps
+
+    return {SCENE_TOPIC: ("foxglove.SceneUpdate", dumps(scene_schema())),
+            BELIEF_TOPIC: ("coop_sa.BeliefPlot", dumps(BELIEF_SCHEMA))}
 
 
 def stamp(time_ns: int) -> dict[str, int]:
@@ -139,20 +143,16 @@ def belief_plot(belief: dict[str, float] | None, step: int, time_ns: int) -> dic
             "labels": safe}
 
 
-def recorder_hook(out: Any, base: Any, arbiter: Any) -> Callable[[int], None]:
+def recorder_hook(out: Any, base: Any) -> Callable[[int, dict | None], None]:
     """For ``coop_sa.recording``: register the channels in the recording file ``out`` and
-    return ``write(step)``, which writes the scene (if the game draws one) and the belief."""
-    specs = channels()
+    return ``write(step, belief)``, which writes the scene (if the game draws one) and the
+    belief (the recorder's copy of the arbiter's, or None)."""
     has_scene = hasattr(base, "scene_primitives")
-    if not has_scene:
-        specs.pop(SCENE_TOPIC)
-    out.add_channels({topic: (name, out.dumps(schema))
-                      for topic, (name, schema) in specs.items()})
+    out.add_channels({topic: spec for topic, spec in _channels().items()
+                      if has_scene or topic != SCENE_TOPIC})
 
-    def write(step: int) -> None:
+    def write(step: int, belief: dict | None) -> None:
         now = time.time_ns()
-        belief = arbiter.belief
-        belief = dict(belief) if belief is not None else None
         if has_scene:
             out.write(SCENE_TOPIC, scene_update(base, belief, step, now))
         if belief is not None:

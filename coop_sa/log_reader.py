@@ -21,6 +21,7 @@ from mcap.reader import NonSeekingReader
 from mcap.records import Channel, Message
 
 from coop_sa.episode import ARBITER
+from coop_sa.mcap_writer import FOOTER_SIZE, MAGIC
 from coop_sa.provenance import episode_id
 from coop_sa.recording import FORMAT, LEAN_FORMATS, OLD_FORMATS, LogError, operator_of
 
@@ -103,15 +104,12 @@ def drop_duplicates(episodes: Sequence[EpisodeLog]) -> tuple[list[EpisodeLog], i
 
 
 # reading ---------------------------------------------------------------------------------
-MAGIC = b"\x89MCAP0\r\n"
-
-
-def read_bytes(path: str, size: int = -1) -> bytes:
-    """The first ``size`` bytes of a log file (all by default), or one ``LogError`` line:
-    missing, unreadable, or empty (nothing reached the disk before the writer stopped)."""
+def read_bytes(path: str) -> bytes:
+    """A log file's bytes, or one ``LogError`` line: missing, unreadable, or empty (nothing
+    reached the disk before the writer stopped)."""
     try:
         with open(path, "rb") as f:
-            data = f.read(size)
+            data = f.read()
     except FileNotFoundError:
         raise LogError(f"{path}: no such file") from None
     except OSError as exc:
@@ -122,9 +120,9 @@ def read_bytes(path: str, size: int = -1) -> bytes:
     return data
 
 
-def _check_magic(path: str) -> None:
-    """Fail with one clear line unless ``path`` starts like an MCAP file."""
-    head = read_bytes(path, len(MAGIC))
+def _check_magic(data: bytes, path: str) -> None:
+    """Fail with one clear line unless the file starts like an MCAP file."""
+    head = data[:len(MAGIC)]
     if len(head) < len(MAGIC) and MAGIC.startswith(head):
         raise LogError(f"{path}: truncated inside the MCAP magic bytes")
     if head != MAGIC:
@@ -145,12 +143,9 @@ def _describe(exc: BaseException) -> str:
     return f"corrupt or unreadable ({name}: {text})" if text else f"corrupt ({name})"
 
 
-_FOOTER_SIZE = 1 + 8 + 8 + 8 + 4
-
-
 def _check_summary_crc(data: bytes, path: str) -> None:
     """The footer's CRC over the summary section (mcap's reader does not check it)."""
-    footer = len(data) - len(MAGIC) - _FOOTER_SIZE
+    footer = len(data) - len(MAGIC) - FOOTER_SIZE
     summary_start, _, crc = struct.unpack_from("<QQI", data, footer + 9)
     if crc == 0:
         return
@@ -243,11 +238,10 @@ def read_log(path: str | Path) -> list[EpisodeLog]:
     ``LogError`` naming the file and what is wrong.
     """
     path = str(path)
-    _check_magic(path)
+    data = read_bytes(path)
+    _check_magic(data, path)
     messages: list[tuple[str, dict]] = []
     try:
-        with open(path, "rb") as f:
-            data = f.read()
         # No record can be longer than the file: a damaged length fails fast.
         reader = NonSeekingReader(io.BytesIO(data), validate_crcs=True,
                                   record_size_limit=len(data))
@@ -257,10 +251,6 @@ def read_log(path: str | Path) -> list[EpisodeLog]:
         _check_summary_crc(data, path)
     except LogError:
         raise
-    except FileNotFoundError:
-        raise LogError(f"{path}: no such file") from None
-    except OSError as exc:
-        raise LogError(f"{path}: cannot read: {exc.strerror}") from None
     except Exception as exc:  # any damage the mcap reader trips over
         hint = f" (try: coop-sa logs recover {path})" if "truncated" in _describe(exc) else ""
         raise LogError(f"{path}: {_describe(exc)}{hint}") from None

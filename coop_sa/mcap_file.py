@@ -6,8 +6,9 @@ how the bytes reach the disk cheaply and survive a kill is another. A short epis
 recording cost is mostly per episode (its messages, and the chunk finished at its end so
 that a killed run keeps every finished episode), so each fixed piece of work is done once
 an episode: the writer (``coop_sa.mcap_writer``) keeps the records in memory until the
-recorder ends the episode, and then they reach the OS in one ``write``. (Foxglove's Rust SDK writer was measured as an alternative: no faster per
-episode here, since it builds a zstd context per chunk; see docs/recording.md.)
+recorder ends the episode, and then they reach the OS in one ``write``. (Foxglove's Rust
+SDK writer was measured as an alternative: no faster per episode here, since it builds a
+zstd context per chunk; see docs/recording.md.)
 """
 
 from __future__ import annotations

@@ -53,6 +53,7 @@ _MESSAGE_FIXED = 2 + 4 + 8 + 8
 _DATA_END = struct.Struct("<BQI")
 _SUMMARY_OFFSET = struct.Struct("<BQBQQ")   # opcode, length, group opcode, start, length
 _FOOTER = struct.Struct("<BQQQI")
+FOOTER_SIZE = _FOOTER.size   # the footer record, opcode and length included
 
 
 class _Compressors:

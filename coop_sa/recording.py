@@ -76,26 +76,18 @@ _INT = {"type": "integer"}
 _OBJ = {"type": "object"}
 _ANY: dict = {}
 
-# One step and one belief, as the readers see them (stored in batches on ``/steps``).
-_STEP = {
-    "type": "object",
-    "properties": {
-        "index": _INT, "round": _INT, "agent": _STR, "action": _ANY,
-        "state_before": _ANY, "state_after": _ANY, "rewards": _OBJ, "reward": _NUM,
-        "privileged": {"type": "object", "description": "simulator truth a real log lacks",
-                       "properties": {"profiles_before": _OBJ, "profiles_after": _OBJ}},
-        "decision_s": _NUM},
-    "required": ["index", "round", "agent", "action", "state_before", "state_after",
-                 "rewards", "reward"]}
+# One belief, as the readers see it (stored in a list on ``/steps``).
 _BELIEF = {
     "type": "object",
     "properties": {"step": _INT, "state": _ANY,
                    "belief": {"type": "object", "additionalProperties": _NUM}},
     "required": ["step", "belief"]}
 
-# the columns a /steps message always holds; the rest of a step is derived by the readers
+# the columns a /steps message always holds (with the type of their items); the rest of a
+# step is derived by the readers
 STORED_COLUMNS = ("agent", "action", "state_after", "rewards", "decision_ns")
-_COLUMN_ITEMS = {**_STEP["properties"], "decision_ns": _INT}
+_COLUMN_ITEMS = {"agent": _STR, "action": _ANY, "state_before": _ANY, "state_after": _ANY,
+                 "rewards": _OBJ, "decision_ns": _INT}
 
 # topic -> (schema name, JSON schema). Required fields are the ones the readers rely on.
 SCHEMAS: dict[str, tuple[str, dict]] = {
@@ -171,7 +163,7 @@ def dumps(obj: Any) -> bytes:
 
 
 @functools.cache
-def _schema_json() -> dict[str, tuple[str, bytes]]:
+def serialised_schemas() -> dict[str, tuple[str, bytes]]:
     """``SCHEMAS`` with each schema serialised, once per process."""
     return {topic: (name, dumps(schema)) for topic, (name, schema) in SCHEMAS.items()}
 
@@ -329,7 +321,7 @@ class EpisodeRecorder:
         return Path(self.directory) / str(self.run)
 
     def _new_file(self, final: Path | None) -> EpisodeFile:
-        return EpisodeFile(final, _schema_json(), dumps, profile=PROFILE,
+        return EpisodeFile(final, serialised_schemas(), dumps, profile=PROFILE,
                            library=f"coop-sa/{FORMAT}", chunk_size=self.chunk_size,
                            compression=self.compression, fsync=self.fsync and final is not None)
 
@@ -419,7 +411,7 @@ class EpisodeRecorder:
         if self.foxglove:
             from coop_sa.foxglove import recorder_hook
 
-            fox = recorder_hook(out, base, arbiter)
+            fox = recorder_hook(out, base)
 
         def after_reset(_env: Any) -> None:
             header = self._header(env, arbiter, operators, seed, options, meta)
@@ -428,22 +420,21 @@ class EpisodeRecorder:
             if current_profiles is not None:
                 start["profiles"] = dict(current_profiles())
 
+        def snapshot(index: int, state: Any) -> None:
+            """The arbiter's belief (copied once) after step ``index``, and the scene."""
+            belief = arbiter.belief if keeps_belief else None
+            if belief is not None:
+                belief = dict(belief)
+                beliefs.append({"step": index, "state": state, "belief": belief})
+            if fox is not None:
+                fox(index, belief)
+
         def record(step: Step, env_: Any) -> None:
             """Only for what the probe does not give: beliefs, the scene, the caller's hook."""
             if len(steps) == 1:   # the arbiter has been reset: its belief and the scene
-                belief = arbiter.belief if keeps_belief else None
-                if belief is not None:
-                    beliefs.append({"step": -1, "state": step.state_before,
-                                    "belief": dict(belief)})
-                if fox is not None:
-                    fox(-1)
+                snapshot(-1, step.state_before)
             if step.agent != ARBITER:
-                belief = arbiter.belief if keeps_belief else None
-                if belief is not None:
-                    beliefs.append({"step": len(steps) - 1, "state": step.state_after,
-                                    "belief": dict(belief)})
-                if fox is not None:
-                    fox(len(steps) - 1)
+                snapshot(len(steps) - 1, step.state_after)
             if on_step is not None:
                 on_step(step, env_)
 
@@ -477,7 +468,7 @@ class EpisodeRecorder:
         except SessionAborted:
             # the person quit: keep the episode, marked aborted, in a finished file
             if start:   # the header is written
-                write_rest({"total_reward": sum(s.rewards.get(ARBITER, 0.0) for s in steps),
+                write_rest({"total_reward": played.total_reward,
                             "rounds": sum(s.agent != ARBITER for s in steps),
                             "complete": False, "aborted": True})
                 self.episodes_written += 1
