@@ -16,11 +16,9 @@ from __future__ import annotations
 import io
 import os
 import struct
-import zlib
 from dataclasses import dataclass, field
 from pathlib import Path
 
-import zstandard
 from mcap.data_stream import ReadDataStream
 from mcap.records import (
     Attachment,
@@ -41,9 +39,9 @@ from mcap.records import (
 )
 from mcap.stream_reader import breakup_chunk
 
-from coop_sa.log_reader import MAGIC, read_bytes, read_log
-from coop_sa.mcap_writer import Writer
-from coop_sa.recording import FORMAT, PROFILE, SCHEMAS, LogError, dumps
+from coop_sa.log_reader import read_bytes, read_log
+from coop_sa.mcap_writer import MAGIC, Writer
+from coop_sa.recording import FORMAT, PROFILE, LogError, serialised_schemas
 
 CHUNK, MESSAGE = 0x06, 0x05
 OPCODES = set(range(0x01, 0x10))
@@ -64,7 +62,6 @@ class Salvage:
     had_footer: bool = False
     magic_ok: bool = True
     stopped: str | None = None
-    default_layout: bool = False   # channels taken from the coop-sa layout
 
 
 def _chunk_at(data: bytes, pos: int) -> tuple[Chunk, int] | None:
@@ -89,15 +86,13 @@ def _chunk_at(data: bytes, pos: int) -> tuple[Chunk, int] | None:
     return chunk, end
 
 
-def _decompress_ok(chunk: Chunk) -> bool:
+def _records(chunk: Chunk) -> list | None:
+    """The records of a chunk whose content checks out (it decompresses, with any of the
+    MCAP compressions, and its CRC holds), else None."""
     try:
-        raw = (zstandard.ZstdDecompressor().decompress(chunk.data,
-                                                       max_output_size=chunk.uncompressed_size)
-               if chunk.compression == "zstd" else chunk.data)
-    except zstandard.ZstdError:
-        return False
-    return len(raw) == chunk.uncompressed_size and (
-        chunk.uncompressed_crc == 0 or zlib.crc32(raw) == chunk.uncompressed_crc)
+        return breakup_chunk(chunk, validate_crc=True)
+    except Exception:   # damage shows as any of zstd's, lz4's, struct's or mcap's errors
+        return None
 
 
 def _take(out: Salvage, records) -> None:
@@ -148,7 +143,7 @@ def _resync(data: bytes, pos: int) -> int:
     at = data.find(bytes([CHUNK]), pos + 1)
     while at != -1:
         found = _chunk_at(data, at)
-        if found is not None and _decompress_ok(found[0]):
+        if found is not None and _records(found[0]) is not None:
             return at
         at = data.find(bytes([CHUNK]), at + 1)
     return len(data)
@@ -168,14 +163,12 @@ def salvage(path: str | Path) -> Salvage:
         found = _chunk_at(data, pos)
         if found is not None:   # a sound chunk record: keep it if its content checks out
             chunk, end = found
-            try:
-                if not _decompress_ok(chunk):
-                    raise ValueError("crc")
-                _take(out, breakup_chunk(chunk, validate_crc=True))
-            except Exception:
+            records = _records(chunk)
+            if records is None:
                 out.bad_chunks += 1
                 out.stopped = out.stopped or f"a chunk at byte {pos} fails its CRC"
             else:
+                _take(out, records)
                 out.chunks += 1
                 kept.add(pos)
             pos = end
@@ -202,12 +195,10 @@ def _default_layout(out: Salvage) -> None:
     used = {m.channel_id for m in out.messages}
     if used <= set(out.channels):
         return
-    for i, (topic, (name, schema)) in enumerate(SCHEMAS.items(), start=1):
-        out.schemas.setdefault(i, Schema(id=i, name=name, encoding="jsonschema",
-                                         data=dumps(schema)))
+    for i, (topic, (name, schema)) in enumerate(serialised_schemas().items(), start=1):
+        out.schemas.setdefault(i, Schema(id=i, name=name, encoding="jsonschema", data=schema))
         out.channels.setdefault(i, Channel(id=i, topic=topic, message_encoding="json",
                                            schema_id=i, metadata={}))
-    out.default_layout = True
 
 
 @dataclass

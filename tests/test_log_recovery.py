@@ -110,3 +110,20 @@ def test_nothing_valid_is_refused_and_force_output_validates(tmp_path, good, cap
     report = recover(intact, tmp_path / "copy.mcap", force=True)
     assert report.chunks == EPISODES and report.bad_chunks == 0
     assert len(read_log(tmp_path / "copy.mcap")) == EPISODES
+
+
+@pytest.mark.parametrize("compression", ["zstd", "lz4", "none"])
+def test_killed_run_file_is_recovered_whatever_its_compression(tmp_path, compression):
+    """A run file as a kill leaves it (finished episodes flushed, no footer) gives back
+    every finished episode with each of the compressions the recorder offers."""
+    game = ModelGame()
+    rec = EpisodeRecorder(tmp_path, game="model", run="k", per="run", compression=compression)
+    for seed in range(3):
+        rec.run_episode(game, RandomArbiter(), {a: ModelOperator() for a in
+                                                game.operator_agents}, seed=seed)
+    killed = tmp_path / ".run-killed.mcap.part"
+    killed.write_bytes(rec._file.temp.read_bytes())   # what is on disk before the close
+    rec.close()
+    report = recover(killed, tmp_path / "recovered.mcap")
+    assert report.complete_episodes == 3
+    assert [ep.header["seed"] for ep in read_log(tmp_path / "recovered.mcap")] == [0, 1, 2]
