@@ -5,33 +5,26 @@ refits, 60 tournament episodes per arbiter) to fit the test budget."""
 from __future__ import annotations
 
 import json
-import os
-import re
-import subprocess
-import sys
-from pathlib import Path
 
 import pytest
 
-ROOT = Path(__file__).resolve().parents[1]
+from tests.docs_shell import ROOT, code_blocks, run_shell
+
 DOC = (ROOT / "docs" / "learning.md").read_text()
 LOOP = DOC.split("## The loop, end to end", 1)[1].split("\n## ", 1)[0]
 
 
 @pytest.mark.slow
 def test_the_loop_runs_as_written(tmp_path):
-    plugin = re.findall(r"```python\n(.*?)```", LOOP, flags=re.S)[0]
-    config = re.findall(r"```toml\n(.*?)```", LOOP, flags=re.S)[0]
-    script = re.findall(r"```sh\n(.*?)```", LOOP, flags=re.S)[0]
+    plugin = code_blocks(LOOP, "python")[0]
+    config = code_blocks(LOOP, "toml")[0]
+    script = code_blocks(LOOP, "sh")[0]
     (tmp_path / "sloppy_pilot.py").write_text(plugin)
     (tmp_path / "loop.toml").write_text(config.replace("episodes = 1000", "episodes = 60"))
     script = script.replace("--games 1000", "--games 400").replace("--bootstrap 50",
                                                                     "--bootstrap 5")
-    env = {**os.environ, "PATH": f"{Path(sys.executable).parent}{os.pathsep}{os.environ['PATH']}",
-           "PYTHONPATH": str(ROOT)}
-    proc = subprocess.run(["bash", "-e", "-c", script.replace(
-        "export PYTHONPATH=$PWD", f"export PYTHONPATH=$PWD:{ROOT}")], cwd=tmp_path, env=env,
-        capture_output=True, text=True, timeout=600)
+    proc = run_shell(script.replace("export PYTHONPATH=$PWD", f"export PYTHONPATH=$PWD:{ROOT}"),
+                     tmp_path, timeout=600)
     assert proc.returncode == 0, proc.stderr
     assert "human (EM): initial careful" in proc.stdout
     rows = {r["arbiter"]: r for r in json.loads((tmp_path / "loop-out" / "summary.json")

@@ -2,22 +2,13 @@
 
 from __future__ import annotations
 
-import os
-import re
-import subprocess
-import sys
-from pathlib import Path
+from tests.docs_shell import ROOT, code_blocks, run_shell
 
-ROOT = Path(__file__).resolve().parents[1]
 DOC = (ROOT / "docs" / "recording.md").read_text()
 
 
 def test_first_session_runs_as_written(tmp_path):
-    script = re.findall(r"```sh\n(.*?)```", DOC, flags=re.S)[0]
-    env = {**os.environ, "PATH": f"{Path(sys.executable).parent}{os.pathsep}{os.environ['PATH']}",
-           "PYTHONPATH": str(ROOT)}
-    proc = subprocess.run(["bash", "-e", "-c", script], cwd=tmp_path, env=env,
-                          capture_output=True, text=True, timeout=300)
+    proc = run_shell(code_blocks(DOC, "sh")[0], tmp_path)
     assert proc.returncode == 0, proc.stderr
     out = proc.stdout
     assert "files 300, episodes 300 unique (300 complete, 0 duplicate(s) dropped)" in out

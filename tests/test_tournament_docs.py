@@ -4,26 +4,22 @@ from __future__ import annotations
 
 import json
 import math
-import os
-import re
 import subprocess
 import sys
-from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
+from tests.docs_shell import ROOT, code_blocks, run_shell
+
 DOC = (ROOT / "docs" / "tournament.md").read_text()
 
 
 def block(lang: str) -> str:
-    return re.findall(rf"```{lang}\n(.*?)```", DOC, flags=re.S)[0]
+    return code_blocks(DOC, lang)[0]
 
 
 def test_first_tournament_and_python_api_examples(tmp_path):
     script = block("sh").replace("episodes = 2000", "episodes = 150")
     assert script != block("sh")
-    env = {**os.environ, "PATH": f"{Path(sys.executable).parent}{os.pathsep}{os.environ['PATH']}"}
-    proc = subprocess.run(["bash", "-e", "-c", script], cwd=tmp_path, env=env,
-                          capture_output=True, text=True, timeout=300)
+    proc = run_shell(script, tmp_path, repo_on_path=False)
     assert proc.returncode == 0, proc.stderr
     assert "diff vs baseline" in proc.stdout
     out = tmp_path / "demo" / "results" / "tournament" / "simple-k"
