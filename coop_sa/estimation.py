@@ -28,7 +28,7 @@ from coop_sa.episode import ARBITER
 from coop_sa.errors import ParameterError, SpecError
 from coop_sa.log_reader import EpisodeLog
 from coop_sa.operator_model import OperatorModel
-from coop_sa.profile_dynamics import ProfileDynamics, from_labels
+from coop_sa.profile_dynamics import ProfileDynamics, dirichlet_rows, from_labels
 from coop_sa.recording import operator_of
 from coop_sa.sa_system import SASystem
 
@@ -83,7 +83,8 @@ class TransitionCounts:
                 self.arbiter_rewards += bool(step.get("reward"))
                 continue
             actor = operator_of(step["agent"])
-            prof = episode.profile_before(step)
+            known = episode.true_profiles(step)
+            prof = episode.profile_given(known, actor)
             key = (actor, DEFAULT_PROFILE if prof is None else str(prof))
             a, b = self._state(step["state_before"]), self._state(step["state_after"])
             self.counts.setdefault(key, Counter())[(a, b)] += 1
@@ -93,7 +94,6 @@ class TransitionCounts:
             self.reward_sum[(a, b)] += reward
             self.reward_n[(a, b)] += 1
             self.reward_by_operator.setdefault((a, b), set()).add((actor, reward))
-            known = episode.true_profiles(step)
             if known is not None:
                 before, after = known
                 for op in before.keys() & after.keys():
@@ -104,8 +104,7 @@ class TransitionCounts:
                         (mode, str(before[op]), str(after[op]))] += 1
         self.sequences.append(seq)
         if episode.end is not None and episode.end.get("terminated", True):
-            last = (episode.operator_steps[-1]["state_after"] if episode.operator_steps
-                    else episode.header["initial_state"])
+            last = seq[-1][2] if seq else episode.header["initial_state"]
             self.end_states[self._state(last)] += 1
 
     def matrix(self, key: tuple[str, str], states: Sequence[str]) -> np.ndarray:
@@ -159,7 +158,6 @@ class Estimate:
     dynamics: dict[str, ProfileDynamics] = field(default_factory=dict)
     reward: np.ndarray | None = None          # (S, S) mean logged step reward of s -> s'
     action_reward: np.ndarray | None = None   # (S, operators) R(s, a) if the logs fit it
-    latent: dict[str, list[str]] = field(default_factory=dict)   # operator -> EM profiles
     replicates: dict[str, list[np.ndarray]] = field(default_factory=dict)  # EM bootstrap (K,S,S)
 
     def operators(self) -> dict[str, list[str]]:
@@ -192,20 +190,12 @@ class Estimate:
         S = len(self.states)
         for op, profiles in self.operators().items():
             perf = np.stack([self._chain_or_prior(op, p).mean for p in profiles])
-            dyn = self.dynamics.get(op)
+            dyn = self.dynamics[op]   # estimate() gives every operator its profile chain
             is_hidden = (op in hidden) if hidden is not None else len(profiles) > 1
-            if dyn is not None and list(dyn.profiles) == profiles:
-                active = np.broadcast_to(dyn.active, (S, *dyn.active.shape)).copy()
-                ops.append(OperatorModel(name=op, profiles=tuple(profiles), performance=perf,
-                                         initial=dyn.initial, hidden=is_hidden,
-                                         active_profile=active, dormant=dyn.dormant))
-                continue
-            init_counts = self.initial_profiles.get(op, Counter())
-            init = np.array([init_counts.get(p, 0) for p in profiles], dtype=float)
-            init = init / init.sum() if init.sum() > 0 else np.full(len(profiles),
-                                                                     1 / len(profiles))
+            active = np.broadcast_to(dyn.active, (S, *dyn.active.shape)).copy()
             ops.append(OperatorModel(name=op, profiles=tuple(profiles), performance=perf,
-                                     initial=init, hidden=is_hidden))
+                                     initial=dyn.initial, hidden=is_hidden,
+                                     active_profile=active, dormant=dyn.dormant))
         return SASystem(env_states=self.states, initial_env=self.states.index(self.initial),
                         operators=ops, terminal=self.terminal, name=name,
                         action_reward=self.action_reward,
@@ -286,8 +276,8 @@ class Estimate:
         for op, dyn in self.dynamics.items():
             entry = ops.setdefault(op, {"profiles": {}})
             entry["labels"] = list(dyn.profiles)
-            entry["latent"] = op in self.latent
-            if op in self.latent:
+            entry["latent"] = dyn.method == "em"
+            if entry["latent"]:
                 entry.pop("initial_counts", None)   # the labels in the log were not used
             entry["dynamics"] = dyn.to_json()
             entry["loglik"] = dyn.loglik
@@ -345,35 +335,6 @@ def pooled_rate(est: Estimate, operator: str, pairs: Sequence[tuple[str, str]]
 def _num(x: float) -> int | float:
     """A count for JSON: an int when whole (labelled counts), else expected counts (EM)."""
     return int(x) if float(x).is_integer() else round(float(x), 4)
-
-
-def dirichlet_rows(counts: np.ndarray, support: np.ndarray, prior: float, level: float
-                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Posterior mean and equal-tailed ``level`` intervals of each row of ``counts`` under a
-    symmetric Dirichlet(prior) over the row's ``support`` (rows without support stay 0)."""
-    counts = np.asarray(counts, dtype=float)
-    alpha = np.where(support, prior, 0.0)
-    mean, lo, hi = (np.zeros_like(counts) for _ in range(3))
-    tail = (1 - level) / 2
-    for i in range(counts.shape[0]):
-        a = counts[i] + alpha[i]
-        total = a.sum()
-        if total == 0:
-            continue
-        mean[i] = a / total
-        live = a > 0
-        lo[i, live] = stats.beta.ppf(tail, a[live], total - a[live])
-        hi[i, live] = stats.beta.ppf(1 - tail, a[live], total - a[live])
-        # Boundary fix (as for the Jeffreys interval): an entry never seen has lower bound 0,
-        # an entry that took every transition of its row has upper bound 1; a lone
-        # successor has probability exactly 1.
-        n = counts[i].sum()
-        lo[i, counts[i] == 0] = 0.0
-        if n > 0:
-            hi[i, counts[i] == n] = 1.0
-        lo[i, live & (a == total)] = 1.0
-        hi[i, live & (a == total)] = 1.0
-    return mean, lo, hi
 
 
 def _posterior(op: str, prof: str, counts: np.ndarray, support: np.ndarray,

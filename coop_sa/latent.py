@@ -30,6 +30,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
+from functools import cached_property
 from typing import TYPE_CHECKING
 
 import numba as nb
@@ -61,8 +62,9 @@ class LatentData:
     support: np.ndarray  # (S, S) bool: successors with prior mass
     reward: np.ndarray   # (S, S) mean step reward of s -> s' (0 where unseen)
 
-    @property
+    @cached_property
     def lengths(self) -> np.ndarray:
+        """Steps per episode (computed once: every E-step reads it)."""
         return self.valid.sum(axis=1).astype(np.int64)
 
     @property
@@ -94,6 +96,13 @@ def latent_data(sequences: Sequence[Sequence[tuple[bool, int, int]]], n_states: 
     return LatentData(x, y, active, valid, np.asarray(support, bool), rew)
 
 
+def _permute(order: Sequence[int], initial: np.ndarray, active: np.ndarray,
+             dormant: np.ndarray, emission: np.ndarray) -> tuple[np.ndarray, ...]:
+    """Per-profile arrays (initial, active, dormant, emission) with the profiles in ``order``."""
+    o = np.asarray(order)
+    return initial[o], active[np.ix_(o, o)], dormant[np.ix_(o, o)], emission[o]
+
+
 @dataclass
 class LatentParams:
     initial: np.ndarray   # (K,)
@@ -106,9 +115,8 @@ class LatentParams:
                             self.emission.copy())
 
     def permuted(self, order: Sequence[int]) -> LatentParams:
-        o = np.asarray(order)
-        return LatentParams(self.initial[o], self.active[np.ix_(o, o)],
-                            self.dormant[np.ix_(o, o)], self.emission[o])
+        return LatentParams(*_permute(order, self.initial, self.active, self.dormant,
+                                      self.emission))
 
 
 @dataclass
@@ -120,6 +128,10 @@ class Expected:
     active: np.ndarray     # (K, K)
     dormant: np.ndarray    # (K, K)
     emission: np.ndarray   # (K, S, S)
+
+    def permuted(self, order: Sequence[int]) -> Expected:
+        return Expected(self.loglik, *_permute(order, self.initial, self.active, self.dormant,
+                                               self.emission))
 
 
 @nb.njit(cache=True)
@@ -309,11 +321,8 @@ def fit(data: LatentData, K: int, seed: int = 0, restarts: int = DEFAULT_RESTART
             progress()
     assert best is not None
     order = order_profiles(data, best.params)
-    ex = best.expected
-    o = np.asarray(order)
     best.params = best.params.permuted(order)
-    best.expected = Expected(ex.loglik, ex.initial[o], ex.active[np.ix_(o, o)],
-                             ex.dormant[np.ix_(o, o)], ex.emission[o])
+    best.expected = best.expected.permuted(order)
     best.restarts = finals
     return best
 
@@ -395,7 +404,6 @@ def estimate_latent(est: Estimate, counts: TransitionCounts, operator: str, labe
              "converged": res.converged,
              "convergence": CONVERGENCE.format(tol=tol, max_iter=max_iter),
              "order": ORDER_RULE, "bootstrap": len(reps), "emitted_steps": data.emitted})
-    est.latent[operator] = list(labels)
     est.replicates[operator] = [r.emission for r in reps]
     if not res.converged:
         est.notes.append(f"operator {operator!r}: EM stopped after {max_iter} iterations "

@@ -83,10 +83,14 @@ class EpisodeLog:
         """An operator's true profile when ``step`` began (default: the acting operator's);
         per-step if the game logs it, else the episode's profile from the header."""
         op = operator or operator_of(step["agent"])
-        known = self.true_profiles(step)
-        if known is not None and op in known[0]:
-            return known[0][op]
-        return self.header.get("profiles", {}).get(op)
+        return self.profile_given(self.true_profiles(step), op)
+
+    def profile_given(self, known: tuple[dict, dict] | None, operator: str) -> Any:
+        """``operator``'s profile before a step whose ``true_profiles`` are ``known``: from
+        them when they name it, else the episode's profile from the header."""
+        if known is not None and operator in known[0]:
+            return known[0][operator]
+        return self.header.get("profiles", {}).get(operator)
 
 
 def drop_duplicates(episodes: Sequence[EpisodeLog]) -> tuple[list[EpisodeLog], int]:

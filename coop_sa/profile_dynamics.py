@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
+from scipy import stats
 
 MODES = ("active", "dormant")
 
@@ -68,13 +69,40 @@ class ProfileDynamics:
         return out
 
 
+def dirichlet_rows(counts: np.ndarray, support: np.ndarray, prior: float, level: float
+                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Posterior mean and equal-tailed ``level`` intervals of each row of ``counts`` under a
+    symmetric Dirichlet(prior) over the row's ``support`` (rows without support stay 0)."""
+    counts = np.asarray(counts, dtype=float)
+    alpha = np.where(support, prior, 0.0)
+    mean, lo, hi = (np.zeros_like(counts) for _ in range(3))
+    tail = (1 - level) / 2
+    for i in range(counts.shape[0]):
+        a = counts[i] + alpha[i]
+        total = a.sum()
+        if total == 0:
+            continue
+        mean[i] = a / total
+        live = a > 0
+        lo[i, live] = stats.beta.ppf(tail, a[live], total - a[live])
+        hi[i, live] = stats.beta.ppf(1 - tail, a[live], total - a[live])
+        # Boundary fix (as for the Jeffreys interval): an entry never seen has lower bound 0,
+        # an entry that took every transition of its row has upper bound 1; a lone
+        # successor has probability exactly 1.
+        n = counts[i].sum()
+        lo[i, counts[i] == 0] = 0.0
+        if n > 0:
+            hi[i, counts[i] == n] = 1.0
+        lo[i, live & (a == total)] = 1.0
+        hi[i, live & (a == total)] = 1.0
+    return mean, lo, hi
+
+
 def from_labels(operator: str, profiles: list[str], moves: Counter, initial: Counter,
                 support: str, prior: float, level: float, interval: str) -> ProfileDynamics:
     """Dirichlet posterior of each profile row from the logged (mode, before, after) counts.
     A row with no data (a profile never seen in that mode) is the identity (the profile
     stays, the spec's default) with the uninformative interval [0, 1]."""
-    from coop_sa.estimation import dirichlet_rows
-
     K = len(profiles)
     idx = {p: i for i, p in enumerate(profiles)}
     means, los, his, cnts = {}, {}, {}, {}
