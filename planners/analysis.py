@@ -21,11 +21,7 @@ import numpy as np
 from coop_sa.momdp import TabularMOMDP
 from coop_sa.sa_system import SASystem
 from planners.exact import evaluate_policy, solve_exact
-from planners.value_iteration import VIResult, value_iteration
-
-
-def _root_q(res: VIResult, x0: int) -> np.ndarray:
-    return res.Q[0][:, x0] if res.horizon is not None else res.Q[:, x0]
+from planners.value_iteration import value_iteration, vi_scores
 
 
 def oracle_values(model: TabularMOMDP, horizon: int | None = None) -> dict[str, dict]:
@@ -37,7 +33,7 @@ def oracle_values(model: TabularMOMDP, horizon: int | None = None) -> dict[str, 
         if p == 0:
             continue
         obs = model.with_initial_hidden(h).fully_observable()
-        q = _root_q(value_iteration(obs, horizon=horizon), obs.x0)
+        q = vi_scores(value_iteration(obs, horizon=horizon), obs.x0, 0)
         out[model.hidden_labels[h]] = {"prior": float(p), "value": float(q.max()),
                                        "first_action": model.action_labels[int(np.argmax(q))],
                                        "q": q}
@@ -74,7 +70,7 @@ def analyze(system: SASystem, horizon: int | None = None) -> Analysis:
              for a in range(model.n_actions)}
     gain = oracle - merged
     return Analysis(model=system.name, momdp=float(exact.value), merged_mdp=float(merged),
-                    merged_mdp_own=float(_root_q(vi, mdp.x0).max()), oracle=float(oracle),
+                    merged_mdp_own=float(vi_scores(vi, mdp.x0, 0).max()), oracle=float(oracle),
                     alone={k: float(v) for k, v in alone.items()}, oracle_gain=float(gain),
                     momdp_gain=float(exact.value - merged),
                     captured=float((exact.value - merged) / gain) if abs(gain) > 1e-9

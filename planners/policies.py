@@ -28,14 +28,7 @@ from coop_sa.sa_system import SASystem
 from planners.exact import ExactSolution, solve_exact
 from planners.model_sources import composed, solved
 from planners.pomcp import POMCP, ParticleDeprivation
-from planners.value_iteration import VIResult, fully_observable_values, value_iteration
-
-
-def vi_scores(solution: VIResult, x: int, t: int) -> np.ndarray:
-    """Q values of every action at x (time-indexed when the MDP has a horizon)."""
-    if solution.horizon is None:
-        return solution.Q[:, x]
-    return solution.Q[min(t, solution.Q.shape[0] - 1)][:, x]
+from planners.value_iteration import fully_observable_values, value_iteration, vi_scores
 
 
 class Policy:

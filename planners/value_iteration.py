@@ -29,6 +29,13 @@ class VIResult:
         return int(self.policy[t, x] if self.horizon is not None else self.policy[x])
 
 
+def vi_scores(solution: VIResult, x: int, t: int) -> np.ndarray:
+    """Q values of every action at x (time-indexed when the MDP has a horizon)."""
+    if solution.horizon is None:
+        return solution.Q[:, x]
+    return solution.Q[min(t, solution.Q.shape[0] - 1)][:, x]
+
+
 def _backup(model: TabularMOMDP, V: np.ndarray, key_of_entry: np.ndarray) -> np.ndarray:
     vals = model.prob * (model.reward + model.discount * V[model.next_x])
     K = model.n_actions * model.n_obs

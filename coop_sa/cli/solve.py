@@ -89,12 +89,12 @@ def run(args) -> int:
 
 
 def _solve_vi(system, model, args) -> dict:
-    from planners.value_iteration import evaluate_markov_policy, value_iteration
+    from planners.value_iteration import evaluate_markov_policy, value_iteration, vi_scores
 
     if args.mdp == "merged":
         mdp = system.merged().to_mdp()
         res = value_iteration(mdp, horizon=args.horizon)
-        q = res.Q[0][:, mdp.x0] if res.horizon is not None else res.Q[:, mdp.x0]
+        q = vi_scores(res, mdp.x0, 0)
         out = {"planner": "vi", "mdp": "merged", "model": mdp.name, "value": float(q.max()),
                "first_action": mdp.action_labels[int(np.argmax(q))], "q": _q_dict(mdp, q),
                "iterations": res.iterations}
