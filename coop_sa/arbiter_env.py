@@ -8,7 +8,7 @@ operator's turn, and returns the arbiter's next observation and the team reward 
 
 The observation is the game's own arbiter observation (``observe("arbiter_0")["observation"]``:
 for UAV the position, photo flags and what just happened; for Angry Birds birds, pigs, last
-kills and last shooter), encoded for a network by ``encode_observation``. Episodes and
+kills and last shooter), encoded for a network by ``ObservationEncoder``. Episodes and
 operator draws are seeded as ``coop_sa.episode.run_episode`` seeds them: the episode seed
 comes from the generator ``reset(seed=)`` seeds, and every agent's generator from the
 episode seed.
@@ -45,21 +45,45 @@ def encoded_size(box: spaces.Box) -> int:
     return int(np.prod(box.shape))
 
 
+class ObservationEncoder:
+    """The arbiter observation of ``box`` as a network input (float32): an integer observation
+    (UAV: cells, flags, last operator and action) one-hot per entry, as Gymnasium flattens a
+    MultiDiscrete space; a float one (Angry Birds' counts) rescaled to [0, 1] by its bounds.
+    What depends only on ``box`` is computed once, here; calling it encodes one observation
+    (it runs on every arbiter decision)."""
+
+    def __init__(self, box: spaces.Box):
+        low, high = box.low.ravel(), box.high.ravel()
+        self.integer = bool(np.issubdtype(box.dtype, np.integer))
+        if self.integer:
+            self.low = low.astype(np.int64)
+            self.nvec = high.astype(np.int64) - self.low + 1
+            spaces.MultiDiscrete(self.nvec)   # Gymnasium's check that every count is positive
+            self.top = self.nvec - 1
+            self.offsets = np.cumsum(self.nvec) - self.nvec   # where each entry's one-hot starts
+            self.size = int(self.nvec.sum())
+        else:
+            self.low = low.astype(np.float64)
+            hi = high.astype(np.float64)
+            self.span = np.where(hi > self.low, hi - self.low, 1.0)
+
+    def __call__(self, obs: Any) -> np.ndarray:
+        if isinstance(obs, dict):
+            obs = obs["observation"]
+        x = np.asarray(obs).ravel()
+        if self.integer:
+            code = np.clip(x.astype(np.int64) - self.low, 0, self.top)
+            onehot = np.zeros(self.size, dtype=np.float32)
+            onehot[self.offsets + code] = 1.0
+            return onehot
+        return np.clip((x.astype(np.float64) - self.low) / self.span, 0.0, 1.0).astype(
+            np.float32)
+
+
 def encode_observation(obs: Any, box: spaces.Box) -> np.ndarray:
-    """The arbiter observation as a network input (float32): an integer observation (UAV:
-    cells, flags, last operator and action) one-hot per entry, as Gymnasium flattens a
-    MultiDiscrete space; a float one (Angry Birds' counts) rescaled to [0, 1] by its bounds."""
-    if isinstance(obs, dict):
-        obs = obs["observation"]
-    x = np.asarray(obs).ravel()
-    low, high = box.low.ravel(), box.high.ravel()
-    if np.issubdtype(box.dtype, np.integer):
-        nvec = (high.astype(np.int64) - low.astype(np.int64) + 1)
-        code = np.clip(x.astype(np.int64) - low.astype(np.int64), 0, nvec - 1)
-        return spaces.flatten(spaces.MultiDiscrete(nvec), code).astype(np.float32)
-    lo, hi = low.astype(np.float64), high.astype(np.float64)
-    span = np.where(hi > lo, hi - lo, 1.0)
-    return np.clip((x.astype(np.float64) - lo) / span, 0.0, 1.0).astype(np.float32)
+    """One observation encoded by ``ObservationEncoder(box)`` (build the encoder once to
+    encode many)."""
+    return ObservationEncoder(box)(obs)
 
 
 class ArbiterEnv(gymnasium.Env):
@@ -85,6 +109,7 @@ class ArbiterEnv(gymnasium.Env):
         self.names = names or {a: [getattr(p, "name", type(p).__name__) for p in pool]
                                for a, pool in self.pools.items()}
         self.box = arbiter_box(game)
+        self.encode = ObservationEncoder(self.box)
         self.observation_space = spaces.Box(0.0, 1.0, shape=(encoded_size(self.box),),
                                             dtype=np.float32)
         self.action_space = spaces.Discrete(int(game.action_space(ARBITER).n))
@@ -111,7 +136,7 @@ class ArbiterEnv(gymnasium.Env):
         obs, _, term, trunc, _ = self.game.last()
         if term or trunc or self.game.agent_selection != ARBITER:
             raise ParameterError("the game must start with the arbiter's turn")
-        return encode_observation(obs, self.box), {"players": players}
+        return self.encode(obs), {"players": players}
 
     def step(self, action):
         choice = int(action)
@@ -132,5 +157,4 @@ class ArbiterEnv(gymnasium.Env):
         info = {}
         if term or trunc:
             info = dict(getattr(self.base, "episode_info", lambda: {})())
-        return encode_observation(obs, self.box), reward, bool(term), bool(trunc and not term), \
-            info
+        return self.encode(obs), reward, bool(term), bool(trunc and not term), info

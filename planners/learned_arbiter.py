@@ -20,7 +20,7 @@ from typing import Any
 import numpy as np
 
 from coop_sa.agents import Arbiter
-from coop_sa.arbiter_env import arbiter_box, encode_observation, encoded_size
+from coop_sa.arbiter_env import ObservationEncoder, arbiter_box, encoded_size
 from coop_sa.episode import ARBITER
 from coop_sa.errors import ParameterError, PluginError
 
@@ -129,6 +129,8 @@ class LearnedArbiter(Arbiter):
     name = "learned-arbiter"
 
     def __init__(self, path: str | None = None, game_params: dict | None = None):
+        # game_params: given by play and tournaments to every factory that takes it; the
+        # policy reads its game from the attached env instead
         folder = Path(path) if path else SHIPPED
         policy = folder / POLICY_FILE
         self.path = str(folder)
@@ -136,9 +138,8 @@ class LearnedArbiter(Arbiter):
                                              if policy.exists() else 0.0)
         self.algo = self.meta["algo"]
         self.net = GreedyNet(self.policy, self.algo)
-        self.game_params = dict(game_params or {})
         self._env = None
-        self._box = None
+        self._encode: ObservationEncoder | None = None
 
     def attach(self, env) -> None:
         """The game whose arbiter observation the policy reads."""
@@ -149,7 +150,7 @@ class LearnedArbiter(Arbiter):
             raise ParameterError(f"{self.name}: the policy in {self.path} was trained on "
                                  f"inputs of shape {want} (game {self.meta.get('game')!r}); "
                                  f"this game's are ({encoded_size(box)},)")
-        self._box = box
+        self._encode = ObservationEncoder(box)
 
     def reset(self, rng, n_operators):
         super().reset(rng, n_operators)
@@ -163,7 +164,7 @@ class LearnedArbiter(Arbiter):
         self.net.start()
 
     def act(self, observation, mask=None) -> int:
-        scores = self.net.scores(encode_observation(self._env.observe(ARBITER), self._box))
+        scores = self.net.scores(self._encode(self._env.observe(ARBITER)))
         if mask is not None and np.any(mask):
             scores = np.where(np.asarray(mask) > 0, scores, -np.inf)
         return int(np.argmax(scores))
