@@ -17,7 +17,6 @@ through it.
 from __future__ import annotations
 
 import time
-import traceback
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
@@ -25,7 +24,7 @@ from typing import Any
 import numpy as np
 
 from coop_sa.agents import Arbiter, OperatorPolicy
-from coop_sa.errors import CoopSAError, PluginError, SessionAborted
+from coop_sa.errors import CoopSAError, PluginError, SessionAborted, raised_at
 
 ARBITER = "arbiter_0"
 
@@ -77,10 +76,8 @@ def _call(agent: str, plugin: Any, method: str, *args: Any) -> Any:
     except (CoopSAError, SessionAborted):   # a person quitting is no plugin failure
         raise
     except (Exception, SystemExit) as exc:
-        frame = traceback.extract_tb(exc.__traceback__)[-1]
-        raise PluginError(f"{_plugin(agent, plugin)}: {method} raised {type(exc).__name__}"
-                          f"{': ' + str(exc) if str(exc) else ''} at {frame.filename}:"
-                          f"{frame.lineno}") from None
+        raise PluginError(f"{_plugin(agent, plugin)}: {method} raised "
+                          f"{raised_at(exc, omit_empty=True)}") from None
 
 
 def _choice(value: Any, arbiter: Any) -> int:

@@ -12,7 +12,6 @@ import json
 import os
 import sys
 import time
-import traceback
 from collections import OrderedDict
 from collections.abc import Callable
 from typing import Any
@@ -22,7 +21,7 @@ import numpy as np
 from coop_sa import registry
 from coop_sa.agents import Arbiter
 from coop_sa.episode import ARBITER
-from coop_sa.errors import CoopSAError, PluginError
+from coop_sa.errors import CoopSAError, PluginError, raised_at
 from coop_sa.recording import EpisodeRecorder, run_recorded
 from coop_sa.tournament.config import PlayerSpec, TournamentConfig, load_config
 from coop_sa.tournament.files import FileBundle
@@ -159,10 +158,8 @@ class Worker:
         except CoopSAError as exc:
             raise _where(exc, f"cell {cell}, arbiter {label!r}") from None
         except Exception as exc:  # a bug in a game or plugin's constructor: say where
-            frame = traceback.extract_tb(exc.__traceback__)[-1]
             raise PluginError(f"cell {cell}, arbiter {label!r}: building the game and players "
-                              f"failed: {type(exc).__name__}: {exc} at {frame.filename}:"
-                              f"{frame.lineno}") from None
+                              f"failed: {raised_at(exc)}") from None
         if self.recorder is not None:
             self.recorder.game_args = dict(game_params)
         try:
@@ -183,10 +180,7 @@ class Worker:
         except CoopSAError as exc:
             raise _where(exc, place) from None
         except Exception as exc:  # a bug in a game, operator or arbiter: say where
-            frame = traceback.extract_tb(exc.__traceback__)[-1]
-            raise PluginError(
-                f"episode failed ({place}): "
-                f"{type(exc).__name__}: {exc} at {frame.filename}:{frame.lineno}") from None
+            raise PluginError(f"episode failed ({place}): {raised_at(exc)}") from None
         wall = time.perf_counter() - start
         return {"cell": cell, "arbiter": label, "seed": int(seed),
                 "metric": metric, "return": float(result.total_reward),
