@@ -43,13 +43,6 @@ def name(pid: int) -> str | None:
     return st[0] if st else None
 
 
-def cmdline(pid: int) -> str:
-    try:
-        return Path(f"/proc/{pid}/cmdline").read_bytes().replace(b"\0", b" ").decode()
-    except OSError:
-        return ""
-
-
 def kill(pids: list[int], sig: int = signal.SIGKILL) -> None:
     for pid in pids:
         try:

@@ -18,20 +18,21 @@ from coop_sa.errors import CoopSAError, ParameterError
 from coop_sa.tournament.worker import Task, Worker
 
 MAX_RETRIES = 5   # per task, for system failures (a node or worker process that died)
-_WORKERS: dict[str, Worker] = {}
+# This Ray worker process's Worker and the key of its payload: one tournament at a time per
+# process, so a new payload's Worker replaces (and frees the models of) the last one.
+_WORKER: tuple[str, Worker] | None = None
 
 
 def _play(key: str, payload: dict[str, Any], sys_path: list[str], task: Task):
     """Run one task in a Ray worker process (the body of the remote function)."""
     import ray
 
-    worker = _WORKERS.get(key)
-    if worker is None:
-        _WORKERS.clear()   # one tournament at a time per process: free the last one's models
-        worker = Worker(payload["config"], sys_path, payload["source"], payload["files"],
-                        payload["record"], node=ray.get_runtime_context().get_node_id())
-        _WORKERS[key] = worker
-    return worker.run(task)
+    global _WORKER
+    if _WORKER is None or _WORKER[0] != key:
+        _WORKER = None   # free the last tournament's models before building the next
+        _WORKER = (key, Worker.from_payload(payload, sys_path,
+                                            node=ray.get_runtime_context().get_node_id()))
+    return _WORKER[1].run(task)
 
 
 def _connect(workers: int | None) -> bool:
@@ -67,7 +68,7 @@ def run_on_ray(payload: dict[str, Any], tasks: list[Task], workers: int | None,
         n = workers or max(1, int(ray.cluster_resources().get("CPU", 1)))
         remote = ray.remote(num_cpus=1, max_retries=MAX_RETRIES)(_play)
         ref = ray.put(payload)
-        key = f"{os.getpid()}-{id(payload)}-{ref.hex()}"
+        key = ref.hex()   # an object id: unique in the cluster (it holds the job id)
         queue = list(reversed(tasks))
         while queue or running:
             while queue and len(running) < n:

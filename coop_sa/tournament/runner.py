@@ -23,9 +23,10 @@ from typing import Any
 from tqdm import tqdm
 
 from coop_sa.errors import CoopSAError, ParameterError
+from coop_sa.mcap_file import free_name
 from coop_sa.tournament.config import TournamentConfig, cell_key, load_config
 from coop_sa.tournament.files import bundle_files
-from coop_sa.tournament.store import EpisodeStore, StoreLock
+from coop_sa.tournament.store import EpisodeStore, StoreLock, record_key
 from coop_sa.tournament.worker import Task, Worker, init_process, run_in_process
 
 BACKENDS = ("process", "ray")
@@ -75,8 +76,7 @@ Batch = tuple[list[dict[str, Any]], bytes | None]
 
 
 def _serial(payload: dict[str, Any], tasks: list[Task]) -> Iterator[tuple[Task, Batch]]:
-    worker = Worker(payload["config"], source=payload["source"], files=payload["files"],
-                    record=payload["record"])
+    worker = Worker.from_payload(payload)
     for task in tasks:
         yield task, worker.run(task)
 
@@ -115,32 +115,25 @@ def _recording_dir(record: Path, store: EpisodeStore, default: bool) -> Path:
 _BATCH_FILE = re.compile(r"^c\d+-.+-s\d+-n\d+(-\d+)?\.mcap$")
 
 
-def _drop_orphans(folder: Path, records: dict) -> int:
+def _drop_orphans(folder: Path, records: dict) -> None:
     """Delete batch files no stored record names (a run killed between writing a batch's
     recording and storing it): the episodes are played again, so recordings hold each once."""
     if not folder.is_dir():
-        return 0
+        return
     kept = {r.get("recording") for r in records.values()}
-    dropped = 0
     for path in folder.iterdir():
         part = path.name.startswith(".") and path.name.endswith(".part")
         name = path.name[1:-5] if part else path.name
         if _BATCH_FILE.match(name) and (part or name not in kept):
             path.unlink(missing_ok=True)
-            dropped += 1
-    return dropped
 
 
-def _write_recording(folder: Path, config: TournamentConfig, task: Task, data: bytes) -> str:
+def _write_recording(folder: Path, task: Task, data: bytes) -> str:
     """Write one batch's MCAP bytes as ``c<cell>-<label>-s<first seed>-n<count>.mcap``
     (through a temporary name, so a file is complete or absent); return its name."""
     cell, label, seeds = task
     safe = re.sub(r"[^A-Za-z0-9_.-]+", "_", label)
-    stem = f"c{cell:03d}-{safe}-s{seeds[0]}-n{len(seeds)}"
-    path, k = folder / f"{stem}.mcap", 1
-    while path.exists():
-        k += 1
-        path = folder / f"{stem}-{k}.mcap"
+    path = free_name(folder, f"c{cell:03d}-{safe}-s{seeds[0]}-n{len(seeds)}")
     temp = path.with_name(f".{path.name}.part")
     try:
         folder.mkdir(parents=True, exist_ok=True)
@@ -198,7 +191,7 @@ def _run_locked(config: TournamentConfig, episode_store: EpisodeStore, workers: 
     total = len(config.cells()) * len(config.arbiters) * config.episodes
     todo = sum(len(t[2]) for t in tasks)
     if records:
-        found = len(select(records.values(), config))
+        found = total - todo   # the tasks are exactly the config's episodes not stored
         print(f"{episode_store.path}: resuming: {found} of {total} episodes found in the store, "
               f"{todo} to play", file=sys.stderr)
     payload = {"config": config.raw, "source": config.source, "record": folder is not None,
@@ -217,10 +210,10 @@ def _run_locked(config: TournamentConfig, episode_store: EpisodeStore, workers: 
     try:
         for task, (batch, data) in batches:
             if folder is not None and data is not None:
-                name = _write_recording(folder, config, task, data)
+                name = _write_recording(folder, task, data)
                 batch = [{**r, "recording": name} for r in batch]
             for rec in episode_store.append(batch):
-                records.setdefault((cell_key(rec["cell"]), rec["arbiter"], rec["seed"]), rec)
+                records.setdefault(record_key(rec), rec)
             bar.update(len(batch))
     finally:
         bar.close()

@@ -120,6 +120,13 @@ class Worker:
                                          meta={"tournament": self.config.name})
                          if record else None)
 
+    @classmethod
+    def from_payload(cls, payload: dict[str, Any], sys_path: list[str] | None = None,
+                     node: str | None = None) -> Worker:
+        """The worker of a runner's payload (config, its source, the file bundle, record)."""
+        return cls(payload["config"], sys_path, payload["source"], payload["files"],
+                   payload["record"], node=node)
+
     def _env(self, game_params: dict[str, Any]) -> Any:
         def build():
             env = registry.build("games", self.config.game, self.files.localize(game_params))
@@ -174,8 +181,7 @@ class Worker:
         place = f"cell {cell}, arbiter {label!r}, seed {seed}"
         try:
             result = run_recorded(self.recorder, env, arbiter, operators, seed,
-                                  meta={"tournament": self.config.name, "cell": cell,
-                                        "arbiter_label": label})
+                                  meta={"cell": cell, "arbiter_label": label})
             metric = self._metric(result)
         except CoopSAError as exc:
             raise _where(exc, place) from None
@@ -224,8 +230,7 @@ def die_with_parent(parent: int) -> None:
 def init_process(payload: dict[str, Any]) -> None:
     global _WORKER
     die_with_parent(payload["parent"])
-    _WORKER = Worker(payload["config"], source=payload["source"], files=payload["files"],
-                     record=payload["record"])
+    _WORKER = Worker.from_payload(payload)
 
 
 def run_in_process(task: Task) -> tuple[list[dict[str, Any]], bytes | None]:
