@@ -109,14 +109,13 @@ class EpisodeStore:
             self.path.parent.mkdir(parents=True, exist_ok=True)
             if not self.path.exists():
                 self.path.touch()
-            self._cut_partial_line()
+            data = self._cut_partial_line()
         except OSError as exc:
             raise CoopSAError(f"{self.path}: cannot open the store for writing: "
                               f"{exc.strerror}") from None
         records: dict[Key, dict[str, Any]] = {}
         try:
-            with self.path.open("r", encoding="utf-8") as fh:
-                lines = fh.read().splitlines()
+            lines = data.decode("utf-8").splitlines()
         except UnicodeDecodeError as exc:
             raise CoopSAError(f"{self.path}: not a coop-sa tournament store (not UTF-8 text "
                               f"at byte {exc.start})") from None
@@ -172,12 +171,15 @@ class EpisodeStore:
         except OSError as exc:
             raise CoopSAError(f"{self.path}: cannot write the store: {exc.strerror}") from None
 
-    def _cut_partial_line(self) -> None:
-        """Drop a last line without its newline (what a kill during a write leaves)."""
+    def _cut_partial_line(self) -> bytes:
+        """Drop a last line without its newline (what a kill during a write leaves); return
+        what the store holds then."""
         with self.path.open("rb+") as fh:
             data = fh.read()
             if not data or data.endswith(b"\n"):
-                return
-            fh.truncate(data.rfind(b"\n") + 1)
+                return data
+            data = data[:data.rfind(b"\n") + 1]
+            fh.truncate(len(data))
             fh.flush()
             os.fsync(fh.fileno())
+            return data
