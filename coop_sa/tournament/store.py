@@ -120,7 +120,7 @@ class EpisodeStore:
             raise CoopSAError(f"{self.path}: not a coop-sa tournament store (not UTF-8 text "
                               f"at byte {exc.start})") from None
         if not lines:
-            self._append_lines([json.dumps(self.header)])
+            self._write_header()
             return records
         try:
             header = json.loads(lines[0])
@@ -129,7 +129,7 @@ class EpisodeStore:
         if not isinstance(header, dict) or "coop_sa_tournament" not in header:
             raise CoopSAError(f"{self.path}: not a coop-sa tournament store (bad first line)")
         if not any(line.strip() for line in lines[1:]):   # a header and nothing else
-            self.path.write_text(json.dumps(self.header) + "\n", encoding="utf-8")
+            self._write_header()
             return records
         if header.get("fingerprint") != self.header["fingerprint"]:
             raise CoopSAError(
@@ -157,14 +157,20 @@ class EpisodeStore:
         """Append a batch (one write, then flush and fsync); return the records as stored,
         so that a fresh run and a resumed one hold exactly the same values."""
         lines = [dumps(r) for r in records]
-        self._append_lines(lines)
+        self._write_lines(lines)
         return [json.loads(line) for line in lines]
 
-    def _append_lines(self, lines: list[str]) -> None:
+    def _write_header(self) -> None:
+        """Start the store afresh: this run's header line alone."""
+        self._write_lines([json.dumps(self.header)], mode="w")
+
+    def _write_lines(self, lines: list[str], mode: str = "a") -> None:
+        """Append ``lines`` (``mode="w"``: replace the content with them) in one write, then
+        flush and fsync."""
         if not lines:
             return
         try:
-            with self.path.open("a", encoding="utf-8") as fh:
+            with self.path.open(mode, encoding="utf-8") as fh:
                 fh.write("".join(line + "\n" for line in lines))
                 fh.flush()
                 os.fsync(fh.fileno())
