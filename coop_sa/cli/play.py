@@ -204,6 +204,8 @@ def run(args) -> int:
             on_step = None
             if args.render and i == 0:
                 film, on_step = _filming(arbiter)
+            if view.get("render_mode") != "human" and hasattr(env.unwrapped, "film_shots"):
+                env.unwrapped.film_shots = on_step is not None   # only a film shows them
             result = run_recorded(recorder, env, arbiter, operators, seed, on_step=on_step,
                                   options=options)
             totals.append(result.total_reward)

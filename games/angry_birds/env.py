@@ -133,6 +133,10 @@ class raw_env(Windowed, AECEnv):  # noqa: N801 - PettingZoo's naming
     ``generated_levels=N`` makes the pool N procedural levels of seeds ``generator_seed``...;
     ``level_set`` names the shipped set (``easy`` or ``competition``), and the generator's
     style for generated levels.
+
+    ``film_shots``: whether a shot keeps its flight for ``step_frames()`` (the scene every
+    1/fps simulated seconds, which costs); on whenever a render mode is set. ``coop-sa play``
+    turns it off for the episodes nothing shows.
     """
 
     metadata = {"name": "angry_birds_v0", "render_modes": ["rgb_array", "human"],
@@ -181,6 +185,7 @@ class raw_env(Windowed, AECEnv):  # noqa: N801 - PettingZoo's naming
                     raise LevelError(f"{lv.source}: {len(rows)} {what}; the game supports at "
                                      f"most {n}")
         self.render_mode = render_mode
+        self.film_shots = render_mode is not None
         self.render_size = render_size
         self.max_shot_time = max_shot_time
         self.possible_agents = [ARBITER, KNOWN, UNKNOWN]
@@ -308,7 +313,7 @@ class raw_env(Windowed, AECEnv):  # noqa: N801 - PettingZoo's naming
             world = World(self.level, self.scene)
             self._film = []
             shot = world.shoot(angle, power, max_time=self.max_shot_time,
-                               watch=None if self.render_mode is None else self._filmer(world))
+                               watch=self._filmer(world) if self.film_shots else None)
             self.scene = world.scene()
             self.last_shot = shot
             self.birds_left -= 1
@@ -345,7 +350,7 @@ class raw_env(Windowed, AECEnv):  # noqa: N801 - PettingZoo's naming
 
     def step_frames(self) -> list[np.ndarray]:
         """The last step as frames at ``fps``: the bird's flight and the structure settling
-        for a shot (a render mode must be set), the scene for an arbiter's choice."""
+        for a shot (``film_shots`` must be on), the scene for an arbiter's choice."""
         from games.angry_birds.render import draw
 
         if self._last_actor == ARBITER or not self._film:
