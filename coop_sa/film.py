@@ -16,7 +16,7 @@ import numpy as np
 
 from coop_sa.episode import ARBITER
 from coop_sa.errors import CoopSAError, ParameterError, PluginError
-from coop_sa.panel import PanelState, compose
+from coop_sa.panel import PanelState, compose, draw_panel
 
 FORMATS = (".gif", ".mp4")
 
@@ -42,11 +42,15 @@ class Film:
 
     def add_step(self, scenes: list[np.ndarray], state: PanelState,
                  after: PanelState | None = None) -> None:
-        """The animation of one step beside the panel ``state`` (its last frame beside
-        ``after``, the panel once the step is done, if given)."""
+        """The animation of one step (frames of one size) beside the panel ``state`` (its
+        last frame beside ``after``, the panel once the step is done, if given)."""
+        if not scenes:
+            return
+        height = scenes[0].shape[0]
+        panel = draw_panel(state, height)
+        last = panel if after is None else draw_panel(after, height)
         for k, scene in enumerate(scenes):
-            last = k == len(scenes) - 1
-            self.add(compose(scene, after if last and after is not None else state))
+            self.add(compose(scene, last if k == len(scenes) - 1 else panel))
 
     def add_game_step(self, env: Any, turn: str, chooser: str, before: dict | None,
                       after: dict | None) -> None:

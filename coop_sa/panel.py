@@ -79,9 +79,9 @@ def draw_panel(state: PanelState, height: int = MIN_HEIGHT) -> np.ndarray:
     return np.asarray(img)
 
 
-def compose(scene: np.ndarray, state: PanelState) -> np.ndarray:
-    """The scene with the panel on its right (the shorter of the two padded below)."""
-    panel = draw_panel(state, scene.shape[0])
+def compose(scene: np.ndarray, panel: np.ndarray) -> np.ndarray:
+    """The scene with ``panel`` (``draw_panel(state, scene height)``, drawn once for all the
+    frames it goes with) on its right, the shorter of the two padded below."""
     height = max(scene.shape[0], panel.shape[0])
     out = np.full((height, scene.shape[1] + WIDTH, 3), BACKGROUND, dtype=np.uint8)
     out[:scene.shape[0], :scene.shape[1]] = scene

@@ -22,7 +22,7 @@ from typing import Any
 import numpy as np
 
 from coop_sa.errors import DisplayError, PluginError, SessionAborted
-from coop_sa.panel import PanelState, compose
+from coop_sa.panel import PanelState, compose, draw_panel
 
 FPS = 30
 QUIT_HINT = "Esc or closing the window quits"
@@ -130,18 +130,21 @@ class GameView:
         return self.window
 
     def play(self, env: Any, frames: list[np.ndarray], turn: str | None = None) -> None:
-        """Show ``frames`` one per tick, with the panel as it is now."""
+        """Show ``frames`` (all of one size) one per tick, with the panel as it is now."""
         window = self.open()
         window.set_caption(f"coop-sa: {self.game}")
-        state = self.panel(env, turn)
+        if not frames:
+            return
+        panel = draw_panel(self.panel(env, turn), frames[0].shape[0])
         for frame in frames:
-            window.show(compose(frame, state))
+            window.show(compose(frame, panel))
 
-    def show(self, frame: np.ndarray, state: PanelState, caption: str) -> list[Any]:
-        """One tick of a person's turn: the frame, the panel, a caption; the input events."""
+    def show(self, image: np.ndarray, caption: str) -> list[Any]:
+        """One tick of a person's turn: ``image`` (a frame beside its panel, ``compose``) and
+        a caption; the input events."""
         window = self.open()
         window.set_caption(caption)
-        return window.show(compose(frame, state))
+        return window.show(image)
 
     def close(self) -> None:
         if self.window is not None:

@@ -17,6 +17,7 @@ import numpy as np
 
 from coop_sa.agents import OperatorPolicy
 from coop_sa.errors import ParameterError
+from coop_sa.panel import compose, draw_panel
 
 MAX_PULL = 3.0        # world units of pull back that give full power
 GRAB_RADIUS = 28      # pixels around the slingshot where a press grabs the bird
@@ -65,10 +66,14 @@ class _Person(OperatorPolicy):
         window.pygame.event.pump()
         return action
 
-    def _tick(self, frame: np.ndarray, hint: str) -> list[Any]:
+    def _panel(self, hint: str, height: int) -> np.ndarray:
+        """The side panel as it is now, with ``hint`` (nothing else in it changes while the
+        person acts)."""
+        return draw_panel(self.env.live_view().panel(self.env, hint=hint), height)
+
+    def _tick(self, image: np.ndarray) -> list[Any]:
         view = self.env.live_view()
-        state = view.panel(self.env, hint=hint)
-        return view.show(frame, state, f"coop-sa: {view.game} - your turn")
+        return view.show(image, f"coop-sa: {view.game} - your turn")
 
 
 class HumanMouse(_Person):
@@ -84,10 +89,13 @@ class HumanMouse(_Person):
         pg = self.env.live_view().open().pygame
         view = View(self.env.render_size)
         sling = tuple(float(v) for v in self.env.level.slingshot)
-        pull = None
+        panel = self._panel(self.HINT, self.env.render_size[1])
+        pull = shown = None
         while True:
-            frame = self.env.scene_frame(pull=pull if pull is not None else sling)
-            for event in self._tick(frame, self.HINT):
+            at = pull if pull is not None else sling
+            if at != shown:     # the scene is drawn again only when the bird moves
+                image, shown = compose(self.env.scene_frame(pull=at), panel), at
+            for event in self._tick(image):
                 if event.type == pg.MOUSEBUTTONDOWN and event.button == 1:
                     su, sv = view.px(*sling)
                     if math.hypot(event.pos[0] - su, event.pos[1] - sv) <= GRAB_RADIUS:
@@ -117,8 +125,11 @@ class HumanKeys(_Person):
         mask = observation["action_mask"]
         hint = self.HINT
         frame = self.env.scene_frame()
+        shown = None
         while True:
-            for event in self._tick(frame, hint):
+            if hint != shown:   # the panel is drawn again only when the hint changes
+                image, shown = compose(frame, self._panel(hint, frame.shape[0])), hint
+            for event in self._tick(image):
                 if event.type != pg.KEYDOWN or event.key not in keys:
                     continue
                 action = keys[event.key]
