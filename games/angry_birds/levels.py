@@ -275,19 +275,20 @@ def validate(level: Level) -> None:
                          f"by {depth:.3f} at rest")
 
 
+def _encoding(path: Path) -> str:
+    """UTF-16 for a file that starts with its byte-order mark (Science Birds writes some
+    levels so), else UTF-8 (with or without a BOM)."""
+    try:
+        with path.open("rb") as f:
+            head = f.read(2)
+    except OSError:
+        return "utf-8-sig"     # read_user_text says what is wrong
+    return "utf-16" if head in (b"\xff\xfe", b"\xfe\xff") else "utf-8-sig"
+
+
 def load_level(path: str | Path) -> Level:
     path = Path(path)
-    try:
-        text = read_user_text(path, "level", MAX_LEVEL_BYTES, LevelError, "utf-8-sig")
-    except LevelError:
-        # Science Birds writes some levels as UTF-16 (with a byte-order mark)
-        raw = path.read_bytes() if path.is_file() else b""
-        if not raw.startswith((b"\xff\xfe", b"\xfe\xff")) or len(raw) > MAX_LEVEL_BYTES:
-            raise
-        try:
-            text = raw.decode("utf-16")
-        except UnicodeDecodeError:
-            raise LevelError(f"{path}: the level is neither UTF-8 nor UTF-16 text") from None
+    text = read_user_text(path, "level", MAX_LEVEL_BYTES, LevelError, _encoding(path))
     return parse_level(text, source=str(path), name=path.stem)
 
 
