@@ -204,8 +204,6 @@ class raw_env(Windowed, AECEnv):  # noqa: N801 - PettingZoo's naming
         # The unknown player's true identity, if the caller tells it (here or in reset's
         # options): recorded, and read by privileged arbiters through current_profiles().
         self._unknown_identity: str | None = unknown_identity
-        self._film: list[tuple[Scene, tuple[float, float] | None]] = []
-        self._last_actor = ARBITER
         self.level = self.levels[0]
         self._start(self.level)
 
@@ -225,8 +223,8 @@ class raw_env(Windowed, AECEnv):  # noqa: N801 - PettingZoo's naming
         self.last_shooter = -1
         self.last_shot: ShotResult | None = None
         self.shots: list[dict] = []
-        self._film = []
-        self._last_actor = ARBITER
+        # the last step's shot filmed (scene, bird) every 1/fps s; empty after any other step
+        self._film: list[tuple[Scene, tuple[float, float] | None]] = []
         self.agents = self.possible_agents[:]
         self.rewards = {a: 0.0 for a in self.agents}
         self._cumulative_rewards = {a: 0.0 for a in self.agents}
@@ -296,7 +294,7 @@ class raw_env(Windowed, AECEnv):  # noqa: N801 - PettingZoo's naming
             return
         self._cumulative_rewards[agent] = 0.0
         self._clear_rewards()
-        self._last_actor = agent
+        self._film = []
         if agent == ARBITER:
             try:
                 choice = int(action)
@@ -311,7 +309,6 @@ class raw_env(Windowed, AECEnv):  # noqa: N801 - PettingZoo's naming
         else:
             angle, power = check_launch(action)
             world = World(self.level, self.scene)
-            self._film = []
             shot = world.shoot(angle, power, max_time=self.max_shot_time,
                                watch=self._filmer(world) if self.film_shots else None)
             self.scene = world.scene()
@@ -353,7 +350,7 @@ class raw_env(Windowed, AECEnv):  # noqa: N801 - PettingZoo's naming
         for a shot (``film_shots`` must be on), the scene for an arbiter's choice."""
         from games.angry_birds.render import draw
 
-        if self._last_actor == ARBITER or not self._film:
+        if not self._film:
             return [self.scene_frame()]
         frames, trail = [], []
         for scene, bird in self._film:
