@@ -364,45 +364,10 @@ class raw_env(Windowed, AECEnv):  # noqa: N801 - PettingZoo's naming
     belief_origin = (16.0, 0.0)   # where the Foxglove scene draws the belief bars
 
     def scene_primitives(self) -> list:
-        """The scene for Foxglove (``coop_sa.foxglove``): the 2-D world on the x-z plane,
-        bodies 1 deep; blocks and TNT as boxes, pigs and round blocks as spheres."""
-        from coop_sa.foxglove import Primitive
-        from games.angry_birds.levels import (
-            BLOCK_TYPE_NAMES,
-            BLOCK_TYPES,
-            GROUND_Y,
-            MATERIAL_NAMES,
-            PIG_TYPE_NAMES,
-            PIG_TYPES,
-            TNT_SIZE,
-        )
-        from games.angry_birds.render import COLOURS, GROUND, PIG, PLATFORM, SLING, TNT
+        """The scene for Foxglove (``coop_sa.foxglove``): ``render.primitives``."""
+        from games.angry_birds.render import primitives
 
-        def rgba(c):
-            return (c[0] / 255, c[1] / 255, c[2] / 255, 1.0)
-
-        out = [Primitive("cube", (2.5, 0.0, GROUND_Y - 0.25), (25.0, 2.0, 0.5), rgba(GROUND))]
-        sx, sy = self.level.slingshot
-        out.append(Primitive("cube", (sx, 0.0, (sy + GROUND_Y) / 2), (0.15, 0.15,
-                                                                     sy - GROUND_Y), rgba(SLING)))
-        for p in self.level.platforms:
-            out.append(Primitive("cube", (p.x, 0.0, p.y), (p.width, 1.0, p.height),
-                                 rgba(PLATFORM), -math.radians(p.rotation), "y"))
-        for row in self.scene.blocks:
-            kind, w, h = BLOCK_TYPES[BLOCK_TYPE_NAMES[int(row[0])]]
-            colour = rgba(COLOURS[MATERIAL_NAMES[int(row[1])]])
-            if kind == "circle":
-                out.append(Primitive("sphere", (row[2], 0.0, row[3]), (w, w, w), colour))
-            else:
-                out.append(Primitive("cube", (row[2], 0.0, row[3]), (w, 1.0, h), colour,
-                                     -float(row[4]), "y"))
-        for row in self.scene.tnt:
-            out.append(Primitive("cube", (row[0], 0.0, row[1]), (TNT_SIZE, 1.0, TNT_SIZE),
-                                 rgba(TNT), -float(row[2]), "y"))
-        for row in self.scene.pigs:
-            d = 2 * PIG_TYPES[PIG_TYPE_NAMES[int(row[0])]]
-            out.append(Primitive("sphere", (row[1], 0.0, row[2]), (d, d, d), rgba(PIG)))
-        return out
+        return primitives(self.level, self.scene)
 
     def score(self) -> dict[str, str]:
         """What the side panel shows as the score."""

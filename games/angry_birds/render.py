@@ -1,4 +1,5 @@
-"""Drawing the Angry Birds scene as an RGB array (Pillow); the window is ``coop_sa.window``."""
+"""Drawing the Angry Birds scene as an RGB array (Pillow), or as Foxglove primitives; the
+window is ``coop_sa.window``."""
 
 from __future__ import annotations
 
@@ -7,6 +8,7 @@ import math
 import numpy as np
 from PIL import Image, ImageDraw
 
+from coop_sa.foxglove import Primitive
 from games.angry_birds.levels import (
     BLOCK_TYPE_NAMES,
     BLOCK_TYPES,
@@ -54,6 +56,22 @@ class View:
         return (VIEW[0] + u / self.sx, VIEW[2] + (self.size[1] - v) / self.sy)
 
 
+def _pieces(level: Level, scene: Scene):
+    """Every platform, block, TNT box and pig, in drawing order, as (kind, x, y, width,
+    height, angle in radians, colour, outlined); kind is a block's (``rect``, ``triangle`` or
+    ``circle``, whose width and height are its diameter)."""
+    for p in level.platforms:
+        yield "rect", p.x, p.y, p.width, p.height, math.radians(p.rotation), PLATFORM, False
+    for row in scene.blocks:
+        kind, w, h = BLOCK_TYPES[BLOCK_TYPE_NAMES[int(row[0])]]
+        yield kind, row[2], row[3], w, h, row[4], COLOURS[MATERIAL_NAMES[int(row[1])]], True
+    for row in scene.tnt:
+        yield "rect", row[0], row[1], TNT_SIZE, TNT_SIZE, row[2], TNT, False
+    for row in scene.pigs:
+        d = 2 * PIG_TYPES[PIG_TYPE_NAMES[int(row[0])]]
+        yield "circle", row[1], row[2], d, d, 0.0, PIG, True
+
+
 def draw(level: Level, scene: Scene, trajectory: np.ndarray | None = None,
          size: tuple[int, int] = (640, 360), caption: str = "",
          bird: tuple[float, float] | None = None,
@@ -66,25 +84,14 @@ def draw(level: Level, scene: Scene, trajectory: np.ndarray | None = None,
     img = Image.new("RGB", size, SKY)
     d = ImageDraw.Draw(img)
     d.rectangle([px(x0, GROUND_Y), px(x1, y0)], fill=GROUND)
-    for p in level.platforms:
-        d.polygon([px(*q) for q in _box(p.x, p.y, p.width, p.height,
-                                        math.radians(p.rotation))], fill=PLATFORM)
-    for row in scene.blocks:
-        kind, w, h = BLOCK_TYPES[BLOCK_TYPE_NAMES[int(row[0])]]
-        colour = COLOURS[MATERIAL_NAMES[int(row[1])]]
-        x, y, a = row[2], row[3], row[4]
+    for kind, x, y, w, h, a, colour, outlined in _pieces(level, scene):
+        outline = (0, 0, 0) if outlined else None
         if kind == "circle":
             r = w / 2
-            d.ellipse([px(x - r, y + r), px(x + r, y - r)], fill=colour, outline=(0, 0, 0))
+            d.ellipse([px(x - r, y + r), px(x + r, y - r)], fill=colour, outline=outline)
         else:
             pts = (_triangle if kind == "triangle" else _box)(x, y, w, h, a)
-            d.polygon([px(*q) for q in pts], fill=colour, outline=(0, 0, 0))
-    for row in scene.tnt:
-        d.polygon([px(*q) for q in _box(row[0], row[1], TNT_SIZE, TNT_SIZE, row[2])], fill=TNT)
-    for row in scene.pigs:
-        r = PIG_TYPES[PIG_TYPE_NAMES[int(row[0])]]
-        d.ellipse([px(row[1] - r, row[2] + r), px(row[1] + r, row[2] - r)], fill=PIG,
-                  outline=(0, 0, 0))
+            d.polygon([px(*q) for q in pts], fill=colour, outline=outline)
     sling = level.slingshot
     d.line([px(sling[0], GROUND_Y), px(*sling)], fill=SLING, width=5)
     if trajectory is not None and len(trajectory) > 1:
@@ -99,3 +106,26 @@ def draw(level: Level, scene: Scene, trajectory: np.ndarray | None = None,
     if caption:
         d.text((6, 4), caption, fill=(0, 0, 0))
     return np.asarray(img)
+
+
+def _rgba(c: tuple[int, int, int]) -> tuple[float, float, float, float]:
+    return (c[0] / 255, c[1] / 255, c[2] / 255, 1.0)
+
+
+def primitives(level: Level, scene: Scene) -> list[Primitive]:
+    """The scene for Foxglove (``coop_sa.foxglove``): the 2-D world on the x-z plane, bodies
+    1 deep; the ground (as wide as ``VIEW``), slingshot, platforms, blocks and TNT as boxes,
+    pigs and round blocks as spheres."""
+    x0, x1 = VIEW[0], VIEW[1]
+    out = [Primitive("cube", ((x0 + x1) / 2, 0.0, GROUND_Y - 0.25), (x1 - x0, 2.0, 0.5),
+                     _rgba(GROUND))]
+    sx, sy = level.slingshot
+    out.append(Primitive("cube", (sx, 0.0, (sy + GROUND_Y) / 2), (0.15, 0.15, sy - GROUND_Y),
+                         _rgba(SLING)))
+    for kind, x, y, w, h, a, colour, _ in _pieces(level, scene):
+        if kind == "circle":
+            out.append(Primitive("sphere", (x, 0.0, y), (w, w, w), _rgba(colour)))
+        else:
+            out.append(Primitive("cube", (x, 0.0, y), (w, 1.0, h), _rgba(colour), -float(a),
+                                 "y"))
+    return out
