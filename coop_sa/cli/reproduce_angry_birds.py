@@ -40,6 +40,7 @@ def add_parser(exp, name: str) -> None:
     p.add_argument("--no-record", action="store_true",
                    help="do not record the evaluation games (the solo games are still "
                         "recorded, under OUT/logs: the model is estimated from them)")
+    # levels.LEVEL_SETS, spelt out: importing it would load the game into every command
     p.add_argument("--level-set", choices=["easy", "competition"], default="competition",
                    help="shipped level set played (default competition: Science-Birds-style "
                         "buildings; easy: the 12 small levels)")
@@ -50,6 +51,7 @@ def add_parser(exp, name: str) -> None:
 def run(args) -> int:
     from games.angry_birds.experiment import (
         DEFAULT_GAMES,
+        DEFAULT_LEVEL_SET,
         PAPER,
         QUICK_GAMES,
         format_report,
@@ -62,7 +64,7 @@ def run(args) -> int:
                                                         else DEFAULT_GAMES)
     if games < 2:
         raise ParameterError(f"--games must be >= 2 (a CI needs two games), got {games}")
-    name = "angry-birds" + ("" if args.level_set == "competition" else f"-{args.level_set}")
+    name = "angry-birds" + ("" if args.level_set == DEFAULT_LEVEL_SET else f"-{args.level_set}")
     out = args.out or DEFAULT_OUT / (name + ("-quick" if args.quick else ""))
     summary = run_experiment(out, games=games, workers=args.workers,
                              record=None if args.no_record else args.record,

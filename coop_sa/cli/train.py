@@ -32,6 +32,7 @@ def register(sub) -> None:
                    help="weights file (default: the shipped operators/angry_birds_learned.pt)")
     p.add_argument("--data", default=None, metavar="FILE.npz",
                    help="collected shots: reused if FILE exists, else written after collecting")
+    # levels.LEVEL_SETS, spelt out: importing it would load the game into every command
     p.add_argument("--level-set", choices=["easy", "competition"], default="competition",
                    help="style of the generated training levels (default competition)")
     p.add_argument("--json", action="store_true", help="print the training summary as JSON")

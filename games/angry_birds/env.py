@@ -29,10 +29,10 @@ from coop_sa.window import Windowed
 from games.angry_birds.ballistics import ANGLE_MAX, ANGLE_MIN, POWER_MAX, POWER_MIN
 from games.angry_birds.levels import (
     DEFAULT_LEVEL_SET,
-    LEVEL_SETS,
     Level,
     LevelError,
     Platform,
+    check_level_set,
     load_level,
     shipped_level_paths,
 )
@@ -161,9 +161,7 @@ class raw_env(Windowed, AECEnv):  # noqa: N801 - PettingZoo's naming
             raise ParameterError(f"max_shot_time must be > 0, got {max_shot_time}")
         check_integer(generated_levels, "generated_levels", 0, MAX_GENERATED_LEVELS)
         check_seed(generator_seed, "generator_seed")
-        if level_set not in LEVEL_SETS:
-            raise ParameterError(f"unknown level set {level_set!r}; known: "
-                                 f"{', '.join(LEVEL_SETS)}")
+        check_level_set(level_set, ParameterError)
         if generated_levels and (level is not None or levels):
             raise ParameterError("give level, levels or generated_levels, not several")
         if generated_levels:   # made lazily, when a reset draws one

@@ -40,7 +40,7 @@ from coop_sa.operator_model import OperatorModel
 from coop_sa.recording import DEFAULT_DIR
 from coop_sa.sa_system import SASystem
 from coop_sa.spec import dumps_spec
-from games.angry_birds.levels import LEVEL_SETS
+from games.angry_birds.levels import check_level_set
 from planners.analysis import format_analysis
 
 BIRDS, PIGS = 5, 6
@@ -465,8 +465,7 @@ def run_experiment(out: Path, games: int = DEFAULT_GAMES, workers: int | None = 
     """
     if games < 2:
         raise ParameterError(f"games must be >= 2 (a CI needs two), got {games}")
-    if level_set not in LEVEL_SETS:
-        raise ParameterError(f"unknown level set {level_set!r}; known: {', '.join(LEVEL_SETS)}")
+    check_level_set(level_set, ParameterError)
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     logs = (Path(record) if record is not None else out / "logs") / f"reproduce-{out.name}"

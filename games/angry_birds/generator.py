@@ -23,6 +23,7 @@ from coop_sa.errors import ParameterError
 from games.angry_birds.levels import (
     BLOCK_TYPES,
     GROUND_Y,
+    LEVEL_SETS,
     PIG_TYPES,
     PLATFORM_UNIT,
     TNT_SIZE,
@@ -32,6 +33,7 @@ from games.angry_birds.levels import (
     Pig,
     Platform,
     Tnt,
+    check_level_set,
     dumps_level,
     parse_level,
 )
@@ -217,7 +219,7 @@ def _fort(rng, x, base, blocks, tnt, platforms) -> tuple[float, list[Slot]]:
 COMPETITION: dict[str, tuple[Callable, float]] = {"building": (_building, 0.55),
                                                    "pyramid": (_pyramid, 0.2),
                                                    "fort": (_fort, 0.25)}
-STYLES = ("easy", "competition")
+STYLES = LEVEL_SETS   # each shipped level set is made in its own style
 COMPETITION_X = (-2.0, 12.0)
 BLOCK_RANGE = {"easy": (0, 10**6), "competition": (20, 60)}
 STABLE_SECONDS = {"easy": 3.0, "competition": 5.0}
@@ -310,8 +312,7 @@ def generate(seed: int, pigs: int = 6, birds: int = 5, name: str | None = None,
     """A stable level with exactly ``pigs`` pigs and ``birds`` birds, the same for a seed."""
     if pigs < 1 or birds < 1:
         raise ParameterError(f"a level needs >= 1 pig and >= 1 bird, got {pigs}, {birds}")
-    if style not in STYLES:
-        raise ParameterError(f"unknown level style {style!r}; known: {', '.join(STYLES)}")
+    check_level_set(style, ParameterError, "level style")
     rng = np.random.default_rng(seed)
     name = name or f"generated-{seed}"
     for _ in range(max_tries):

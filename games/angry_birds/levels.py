@@ -322,9 +322,16 @@ LEVEL_SETS = ("easy", "competition")
 DEFAULT_LEVEL_SET = "easy"
 
 
+def check_level_set(name: str, error: type[CoopSAError] = LevelError,
+                    what: str = "level set") -> str:
+    """``name`` if it is one of ``LEVEL_SETS``, else ``error`` saying which are known."""
+    if name not in LEVEL_SETS:
+        raise error(f"unknown {what} {name!r}; known: {', '.join(LEVEL_SETS)}")
+    return name
+
+
 def shipped_level_paths(level_set: str = DEFAULT_LEVEL_SET) -> list[Path]:
-    if level_set not in LEVEL_SETS:
-        raise LevelError(f"unknown level set {level_set!r}; known: {', '.join(LEVEL_SETS)}")
+    check_level_set(level_set)
     return sorted((LEVEL_DIR / level_set).glob("*.xml"))
 
 
