@@ -116,8 +116,6 @@ class raw_env(Windowed, AECEnv):
         self.truncations = dict.fromkeys(self.agents, False)
         self.infos = {a: {} for a in self.agents}
         self.agent_selection = ARBITER
-        if self.render_mode == "human" and getattr(self, "_opened", False):
-            self.live_view().play(self, [self.scene_frame()])
 
     def _flags(self) -> tuple[int, ...]:
         return tuple(self.mask >> i & 1 for i in range(self.map.n_waypoints))
