@@ -63,7 +63,6 @@ class Window:
         self.fps = fps
         self.surface = None
         self.clock = self.pygame.time.Clock()
-        self.frames_shown = 0
 
     def _ensure(self, size: tuple[int, int]) -> None:
         pg = self.pygame
@@ -87,7 +86,6 @@ class Window:
         self._ensure((frame.shape[1], frame.shape[0]))
         pg.surfarray.blit_array(self.surface, frame.swapaxes(0, 1))
         pg.display.flip()
-        self.frames_shown += 1
         self.clock.tick(self.fps)
         events = []
         for event in pg.event.get():
@@ -113,7 +111,6 @@ class GameView:
         self.game = game
         self.fps = fps
         self.window: Window | None = None
-        self.hint = QUIT_HINT
 
     def panel(self, env: Any, turn: str | None = None, hint: str | None = None) -> PanelState:
         arbiter = getattr(env, "watched_arbiter", None)
@@ -121,7 +118,7 @@ class GameView:
         return PanelState(game=self.game, turn=turn or env.agent_selection,
                           chooser=getattr(arbiter, "name", "") if arbiter is not None else "",
                           score=env.score(), belief=dict(belief) if belief else None,
-                          hint=self.hint if hint is None else hint)
+                          hint=QUIT_HINT if hint is None else hint)
 
     def open(self) -> Window:
         """The window, opened on first use."""

@@ -49,7 +49,6 @@ class _Person(OperatorPolicy):
     """What both person-operators share: the game's window, handed over by ``attach``."""
 
     needs_window = True
-    game_name = ""
 
     def attach(self, env: Any) -> None:
         base = env.unwrapped

@@ -342,9 +342,7 @@ class GeneratedLevels(Sequence):
     def __len__(self) -> int:
         return self.n
 
-    def __getitem__(self, i):  # type: ignore[override]
-        if isinstance(i, slice):
-            return [self[j] for j in range(*i.indices(self.n))]
+    def __getitem__(self, i: int) -> Level:  # type: ignore[override]
         if not -self.n <= i < self.n:
             raise IndexError(i)
         i %= self.n
