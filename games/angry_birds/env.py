@@ -174,14 +174,14 @@ class raw_env(Windowed, AECEnv):  # noqa: N801 - PettingZoo's naming
             if not pool:
                 raise LevelError("no levels to play")
             self.levels = [lv if isinstance(lv, Level) else load_level(lv) for lv in pool]
-        for lv in (self.levels if not generated_levels else []):
-            for rows, n, what in ((lv.blocks, MAX_BLOCKS, "blocks"), (lv.pigs, MAX_PIGS, "pigs"),
-                                  (lv.tnt, MAX_TNT, "TNT boxes"),
-                                  (lv.platforms, MAX_PLATFORMS, "platforms"),
-                                  (lv.birds, MAX_BIRDS, "birds")):
-                if len(rows) > n:
-                    raise LevelError(f"{lv.source}: {len(rows)} {what}; the game supports at "
-                                     f"most {n}")
+            for lv in self.levels:
+                for rows, n, what in ((lv.blocks, MAX_BLOCKS, "blocks"),
+                                      (lv.pigs, MAX_PIGS, "pigs"), (lv.tnt, MAX_TNT, "TNT boxes"),
+                                      (lv.platforms, MAX_PLATFORMS, "platforms"),
+                                      (lv.birds, MAX_BIRDS, "birds")):
+                    if len(rows) > n:
+                        raise LevelError(f"{lv.source}: {len(rows)} {what}; the game supports "
+                                         f"at most {n}")
         self.render_mode = render_mode
         self.film_shots = render_mode is not None
         self.render_size = render_size
@@ -336,12 +336,15 @@ class raw_env(Windowed, AECEnv):  # noqa: N801 - PettingZoo's naming
                 self._film.append((world.scene(), bird))
         return watch
 
-    def scene_frame(self, pull: tuple[float, float] | None = None) -> np.ndarray:
-        """The scene now (with the last shot's path), or a bird pulled back to ``pull``."""
+    def scene_frame(self, pull: tuple[float, float] | None = None,
+                    caption: str = "") -> np.ndarray:
+        """The scene now (with the last shot's path), or a bird pulled back to ``pull``; a
+        ``caption`` is written at the top left."""
         from games.angry_birds.render import draw
 
         path = None if self.last_shot is None or pull is not None else self.last_shot.trajectory
-        return draw(self.level, self.scene, path, size=self.render_size, pull=pull)
+        return draw(self.level, self.scene, path, size=self.render_size, caption=caption,
+                    pull=pull)
 
     def step_frames(self) -> list[np.ndarray]:
         """The last step as frames at ``fps``: the bird's flight and the structure settling
@@ -380,13 +383,8 @@ class raw_env(Windowed, AECEnv):  # noqa: N801 - PettingZoo's naming
             gymnasium.logger.warn("render() called without a render_mode")
             return None
         if self.render_mode == "rgb_array":
-            from games.angry_birds.render import draw
-
-            return draw(self.level, self.scene,
-                        None if self.last_shot is None else self.last_shot.trajectory,
-                        size=self.render_size,
-                        caption=f"{self.level.name}  birds {self.birds_left}  pigs "
-                                f"{self.pigs_left}")
+            return self.scene_frame(caption=f"{self.level.name}  birds {self.birds_left}  pigs "
+                                            f"{self.pigs_left}")
         self.live_view().play(self, [self.scene_frame()])
         return None
 
