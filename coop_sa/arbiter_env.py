@@ -22,7 +22,7 @@ import gymnasium
 import numpy as np
 from gymnasium import spaces
 
-from coop_sa.episode import ARBITER, policy_rngs
+from coop_sa.episode import ARBITER, identity_options, policy_rngs
 from coop_sa.errors import ParameterError
 
 
@@ -101,9 +101,8 @@ class ArbiterEnv(gymnasium.Env):
             self.operators[agent] = pool[k]
             players[agent] = self.names[agent][k]
         game_options = {"players": players, **(options or {})}
-        if "unknown_0" in players:
-            game_options.setdefault("unknown_identity", getattr(
-                self.operators["unknown_0"], "profile", None) or players["unknown_0"])
+        for key, value in identity_options(self.operators, players).items():
+            game_options.setdefault(key, value)     # the caller's options win
         self.game.reset(seed=self.episode_seed, options=game_options)
         rngs = policy_rngs(self.episode_seed, self.agents)
         for agent in self.agents[1:]:

@@ -18,7 +18,7 @@ import numpy as np
 
 from coop_sa import registry
 from coop_sa.cli.record_options import add_record_arguments, recorder_from_args
-from coop_sa.episode import mismatch_summary
+from coop_sa.episode import identity_options, mismatch_summary
 from coop_sa.errors import ParameterError, SessionAborted
 from coop_sa.limits import seed_argument
 from coop_sa.provenance import built_from
@@ -197,10 +197,7 @@ def run(args) -> int:
                 players[agent] = names[int(draw.integers(len(names)))] if len(names) > 1 \
                     else names[0]
                 operators[agent] = pools[agent][players[agent]]
-            options: dict[str, Any] = {"players": players}
-            if "unknown_0" in operators:
-                options["unknown_identity"] = getattr(operators["unknown_0"], "profile", None) \
-                    or players["unknown_0"]
+            options = {"players": players, **identity_options(operators, players)}
             on_step = None
             if args.render and i == 0:
                 film, on_step = _filming(arbiter)
