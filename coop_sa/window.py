@@ -152,7 +152,7 @@ class GameView:
 class Windowed:
     """What a game with a live window shares (mix into its AEC env before ``AECEnv``): the
     arbiter whose choices and belief the panel shows, and the window, opened on first use and
-    closed by ``close()``. The game sets ``title`` and ``fps``."""
+    closed by ``close()``. The game sets ``title``, ``fps`` and ``render_mode``."""
 
     title = "coop-sa"
     fps = FPS
@@ -167,6 +167,12 @@ class Windowed:
         if self._view is None:
             self._view = GameView(self.title, self.fps)
         return self._view
+
+    def show_step(self, turn: str | None = None) -> None:
+        """With ``render_mode="human"``, play ``step_frames()`` (the last step, or the scene
+        after a reset or an arbiter's choice) in the window; the panel says ``turn``."""
+        if self.render_mode == "human":
+            self.live_view().play(self, self.step_frames(), turn=turn)
 
     def close(self) -> None:
         if self._view is not None:

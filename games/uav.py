@@ -161,8 +161,7 @@ class raw_env(Windowed, AECEnv):
             self.controller = choice
             self.agent_selection = OPERATORS[choice]
             self._last_move = (ARBITER, self.cell, -1)
-            if self.render_mode == "human":
-                self.live_view().play(self, [self.scene_frame()])
+            self.show_step()
             return
         act = int(action)
         if not 0 <= act < len(ACTION_NAMES) or not self.operator_mask()[act]:
@@ -181,8 +180,7 @@ class raw_env(Windowed, AECEnv):
         self.agent_selection = ARBITER
         if self.terminations[ARBITER] or self.truncations[ARBITER]:
             self.infos = {a: {"episode": self.episode_info()} for a in self.agents}
-        if self.render_mode == "human":
-            self.live_view().play(self, self.step_frames(), turn=agent)
+        self.show_step(turn=agent)
 
     def _apply(self, who: int, act: int) -> float:
         """One operator step: the move or photo, then the human's fatigue transition."""

@@ -246,8 +246,7 @@ class raw_env(Windowed, AECEnv):  # noqa: N801 - PettingZoo's naming
             raise ParameterError(f"level_index {index} is outside 0..{len(self.levels) - 1}")
         self._level_index = int(index)
         self._start(self.levels[self._level_index])
-        if self.render_mode == "human":
-            self.live_view().play(self, [self.scene_frame()])
+        self.show_step()
 
     def observe(self, agent: str):
         if agent == ARBITER:
@@ -323,8 +322,7 @@ class raw_env(Windowed, AECEnv):  # noqa: N801 - PettingZoo's naming
                 self.terminations = {a: True for a in self.agents}
             self.agent_selection = ARBITER
         self._accumulate_rewards()
-        if self.render_mode == "human":
-            self.live_view().play(self, self.step_frames(), turn=agent)
+        self.show_step(turn=agent)
 
     # -- rendering and the live window --------------------------------------------------------
     def _filmer(self, world: World):
