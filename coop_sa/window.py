@@ -22,7 +22,7 @@ from typing import Any
 import numpy as np
 
 from coop_sa.errors import DisplayError, PluginError, SessionAborted
-from coop_sa.panel import PanelState, compose
+from coop_sa.panel import PanelState, compose, draw_panel
 
 FPS = 30
 QUIT_HINT = "Esc or closing the window quits"
@@ -63,7 +63,6 @@ class Window:
         self.fps = fps
         self.surface = None
         self.clock = self.pygame.time.Clock()
-        self.frames_shown = 0
 
     def _ensure(self, size: tuple[int, int]) -> None:
         pg = self.pygame
@@ -87,7 +86,6 @@ class Window:
         self._ensure((frame.shape[1], frame.shape[0]))
         pg.surfarray.blit_array(self.surface, frame.swapaxes(0, 1))
         pg.display.flip()
-        self.frames_shown += 1
         self.clock.tick(self.fps)
         events = []
         for event in pg.event.get():
@@ -113,7 +111,6 @@ class GameView:
         self.game = game
         self.fps = fps
         self.window: Window | None = None
-        self.hint = QUIT_HINT
 
     def panel(self, env: Any, turn: str | None = None, hint: str | None = None) -> PanelState:
         arbiter = getattr(env, "watched_arbiter", None)
@@ -121,7 +118,7 @@ class GameView:
         return PanelState(game=self.game, turn=turn or env.agent_selection,
                           chooser=getattr(arbiter, "name", "") if arbiter is not None else "",
                           score=env.score(), belief=dict(belief) if belief else None,
-                          hint=self.hint if hint is None else hint)
+                          hint=QUIT_HINT if hint is None else hint)
 
     def open(self) -> Window:
         """The window, opened on first use."""
@@ -130,18 +127,21 @@ class GameView:
         return self.window
 
     def play(self, env: Any, frames: list[np.ndarray], turn: str | None = None) -> None:
-        """Show ``frames`` one per tick, with the panel as it is now."""
+        """Show ``frames`` (all of one size) one per tick, with the panel as it is now."""
         window = self.open()
         window.set_caption(f"coop-sa: {self.game}")
-        state = self.panel(env, turn)
+        if not frames:
+            return
+        panel = draw_panel(self.panel(env, turn), frames[0].shape[0])
         for frame in frames:
-            window.show(compose(frame, state))
+            window.show(compose(frame, panel))
 
-    def show(self, frame: np.ndarray, state: PanelState, caption: str) -> list[Any]:
-        """One tick of a person's turn: the frame, the panel, a caption; the input events."""
+    def show(self, image: np.ndarray, caption: str) -> list[Any]:
+        """One tick of a person's turn: ``image`` (a frame beside its panel, ``compose``) and
+        a caption; the input events."""
         window = self.open()
         window.set_caption(caption)
-        return window.show(compose(frame, state))
+        return window.show(image)
 
     def close(self) -> None:
         if self.window is not None:
@@ -152,7 +152,7 @@ class GameView:
 class Windowed:
     """What a game with a live window shares (mix into its AEC env before ``AECEnv``): the
     arbiter whose choices and belief the panel shows, and the window, opened on first use and
-    closed by ``close()``. The game sets ``title`` and ``fps``."""
+    closed by ``close()``. The game sets ``title``, ``fps`` and ``render_mode``."""
 
     title = "coop-sa"
     fps = FPS
@@ -167,6 +167,12 @@ class Windowed:
         if self._view is None:
             self._view = GameView(self.title, self.fps)
         return self._view
+
+    def show_step(self, turn: str | None = None) -> None:
+        """With ``render_mode="human"``, play ``step_frames()`` (the last step, or the scene
+        after a reset or an arbiter's choice) in the window; the panel says ``turn``."""
+        if self.render_mode == "human":
+            self.live_view().play(self, self.step_frames(), turn=turn)
 
     def close(self) -> None:
         if self._view is not None:

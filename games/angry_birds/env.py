@@ -29,10 +29,10 @@ from coop_sa.window import Windowed
 from games.angry_birds.ballistics import ANGLE_MAX, ANGLE_MIN, POWER_MAX, POWER_MIN
 from games.angry_birds.levels import (
     DEFAULT_LEVEL_SET,
-    LEVEL_SETS,
     Level,
     LevelError,
     Platform,
+    check_level_set,
     load_level,
     shipped_level_paths,
 )
@@ -133,6 +133,10 @@ class raw_env(Windowed, AECEnv):  # noqa: N801 - PettingZoo's naming
     ``generated_levels=N`` makes the pool N procedural levels of seeds ``generator_seed``...;
     ``level_set`` names the shipped set (``easy`` or ``competition``), and the generator's
     style for generated levels.
+
+    ``film_shots``: whether a shot keeps its flight for ``step_frames()`` (the scene every
+    1/fps simulated seconds, which costs); on whenever a render mode is set. ``coop-sa play``
+    turns it off for the episodes nothing shows.
     """
 
     metadata = {"name": "angry_birds_v0", "render_modes": ["rgb_array", "human"],
@@ -157,9 +161,7 @@ class raw_env(Windowed, AECEnv):  # noqa: N801 - PettingZoo's naming
             raise ParameterError(f"max_shot_time must be > 0, got {max_shot_time}")
         check_integer(generated_levels, "generated_levels", 0, MAX_GENERATED_LEVELS)
         check_seed(generator_seed, "generator_seed")
-        if level_set not in LEVEL_SETS:
-            raise ParameterError(f"unknown level set {level_set!r}; known: "
-                                 f"{', '.join(LEVEL_SETS)}")
+        check_level_set(level_set, ParameterError)
         if generated_levels and (level is not None or levels):
             raise ParameterError("give level, levels or generated_levels, not several")
         if generated_levels:   # made lazily, when a reset draws one
@@ -172,15 +174,16 @@ class raw_env(Windowed, AECEnv):  # noqa: N801 - PettingZoo's naming
             if not pool:
                 raise LevelError("no levels to play")
             self.levels = [lv if isinstance(lv, Level) else load_level(lv) for lv in pool]
-        for lv in (self.levels if not generated_levels else []):
-            for rows, n, what in ((lv.blocks, MAX_BLOCKS, "blocks"), (lv.pigs, MAX_PIGS, "pigs"),
-                                  (lv.tnt, MAX_TNT, "TNT boxes"),
-                                  (lv.platforms, MAX_PLATFORMS, "platforms"),
-                                  (lv.birds, MAX_BIRDS, "birds")):
-                if len(rows) > n:
-                    raise LevelError(f"{lv.source}: {len(rows)} {what}; the game supports at "
-                                     f"most {n}")
+            for lv in self.levels:
+                for rows, n, what in ((lv.blocks, MAX_BLOCKS, "blocks"),
+                                      (lv.pigs, MAX_PIGS, "pigs"), (lv.tnt, MAX_TNT, "TNT boxes"),
+                                      (lv.platforms, MAX_PLATFORMS, "platforms"),
+                                      (lv.birds, MAX_BIRDS, "birds")):
+                    if len(rows) > n:
+                        raise LevelError(f"{lv.source}: {len(rows)} {what}; the game supports "
+                                         f"at most {n}")
         self.render_mode = render_mode
+        self.film_shots = render_mode is not None
         self.render_size = render_size
         self.max_shot_time = max_shot_time
         self.possible_agents = [ARBITER, KNOWN, UNKNOWN]
@@ -199,8 +202,6 @@ class raw_env(Windowed, AECEnv):  # noqa: N801 - PettingZoo's naming
         # The unknown player's true identity, if the caller tells it (here or in reset's
         # options): recorded, and read by privileged arbiters through current_profiles().
         self._unknown_identity: str | None = unknown_identity
-        self._film: list[tuple[Scene, tuple[float, float] | None]] = []
-        self._last_actor = ARBITER
         self.level = self.levels[0]
         self._start(self.level)
 
@@ -220,8 +221,8 @@ class raw_env(Windowed, AECEnv):  # noqa: N801 - PettingZoo's naming
         self.last_shooter = -1
         self.last_shot: ShotResult | None = None
         self.shots: list[dict] = []
-        self._film = []
-        self._last_actor = ARBITER
+        # the last step's shot filmed (scene, bird) every 1/fps s; empty after any other step
+        self._film: list[tuple[Scene, tuple[float, float] | None]] = []
         self.agents = self.possible_agents[:]
         self.rewards = {a: 0.0 for a in self.agents}
         self._cumulative_rewards = {a: 0.0 for a in self.agents}
@@ -245,8 +246,7 @@ class raw_env(Windowed, AECEnv):  # noqa: N801 - PettingZoo's naming
             raise ParameterError(f"level_index {index} is outside 0..{len(self.levels) - 1}")
         self._level_index = int(index)
         self._start(self.levels[self._level_index])
-        if self.render_mode == "human":
-            self.live_view().play(self, [self.scene_frame()])
+        self.show_step()
 
     def observe(self, agent: str):
         if agent == ARBITER:
@@ -291,7 +291,7 @@ class raw_env(Windowed, AECEnv):  # noqa: N801 - PettingZoo's naming
             return
         self._cumulative_rewards[agent] = 0.0
         self._clear_rewards()
-        self._last_actor = agent
+        self._film = []
         if agent == ARBITER:
             try:
                 choice = int(action)
@@ -306,9 +306,8 @@ class raw_env(Windowed, AECEnv):  # noqa: N801 - PettingZoo's naming
         else:
             angle, power = check_launch(action)
             world = World(self.level, self.scene)
-            self._film = []
             shot = world.shoot(angle, power, max_time=self.max_shot_time,
-                               watch=None if self.render_mode is None else self._filmer(world))
+                               watch=self._filmer(world) if self.film_shots else None)
             self.scene = world.scene()
             self.last_shot = shot
             self.birds_left -= 1
@@ -323,8 +322,7 @@ class raw_env(Windowed, AECEnv):  # noqa: N801 - PettingZoo's naming
                 self.terminations = {a: True for a in self.agents}
             self.agent_selection = ARBITER
         self._accumulate_rewards()
-        if self.render_mode == "human":
-            self.live_view().play(self, self.step_frames(), turn=agent)
+        self.show_step(turn=agent)
 
     # -- rendering and the live window --------------------------------------------------------
     def _filmer(self, world: World):
@@ -336,19 +334,22 @@ class raw_env(Windowed, AECEnv):  # noqa: N801 - PettingZoo's naming
                 self._film.append((world.scene(), bird))
         return watch
 
-    def scene_frame(self, pull: tuple[float, float] | None = None) -> np.ndarray:
-        """The scene now (with the last shot's path), or a bird pulled back to ``pull``."""
+    def scene_frame(self, pull: tuple[float, float] | None = None,
+                    caption: str = "") -> np.ndarray:
+        """The scene now (with the last shot's path), or a bird pulled back to ``pull``; a
+        ``caption`` is written at the top left."""
         from games.angry_birds.render import draw
 
         path = None if self.last_shot is None or pull is not None else self.last_shot.trajectory
-        return draw(self.level, self.scene, path, size=self.render_size, pull=pull)
+        return draw(self.level, self.scene, path, size=self.render_size, caption=caption,
+                    pull=pull)
 
     def step_frames(self) -> list[np.ndarray]:
         """The last step as frames at ``fps``: the bird's flight and the structure settling
-        for a shot (a render mode must be set), the scene for an arbiter's choice."""
+        for a shot (``film_shots`` must be on), the scene for an arbiter's choice."""
         from games.angry_birds.render import draw
 
-        if self._last_actor == ARBITER or not self._film:
+        if not self._film:
             return [self.scene_frame()]
         frames, trail = [], []
         for scene, bird in self._film:
@@ -362,45 +363,10 @@ class raw_env(Windowed, AECEnv):  # noqa: N801 - PettingZoo's naming
     belief_origin = (16.0, 0.0)   # where the Foxglove scene draws the belief bars
 
     def scene_primitives(self) -> list:
-        """The scene for Foxglove (``coop_sa.foxglove``): the 2-D world on the x-z plane,
-        bodies 1 deep; blocks and TNT as boxes, pigs and round blocks as spheres."""
-        from coop_sa.foxglove import Primitive
-        from games.angry_birds.levels import (
-            BLOCK_TYPE_NAMES,
-            BLOCK_TYPES,
-            GROUND_Y,
-            MATERIAL_NAMES,
-            PIG_TYPE_NAMES,
-            PIG_TYPES,
-            TNT_SIZE,
-        )
-        from games.angry_birds.render import COLOURS, GROUND, PIG, PLATFORM, SLING, TNT
+        """The scene for Foxglove (``coop_sa.foxglove``): ``render.primitives``."""
+        from games.angry_birds.render import primitives
 
-        def rgba(c):
-            return (c[0] / 255, c[1] / 255, c[2] / 255, 1.0)
-
-        out = [Primitive("cube", (2.5, 0.0, GROUND_Y - 0.25), (25.0, 2.0, 0.5), rgba(GROUND))]
-        sx, sy = self.level.slingshot
-        out.append(Primitive("cube", (sx, 0.0, (sy + GROUND_Y) / 2), (0.15, 0.15,
-                                                                     sy - GROUND_Y), rgba(SLING)))
-        for p in self.level.platforms:
-            out.append(Primitive("cube", (p.x, 0.0, p.y), (p.width, 1.0, p.height),
-                                 rgba(PLATFORM), -math.radians(p.rotation), "y"))
-        for row in self.scene.blocks:
-            kind, w, h = BLOCK_TYPES[BLOCK_TYPE_NAMES[int(row[0])]]
-            colour = rgba(COLOURS[MATERIAL_NAMES[int(row[1])]])
-            if kind == "circle":
-                out.append(Primitive("sphere", (row[2], 0.0, row[3]), (w, w, w), colour))
-            else:
-                out.append(Primitive("cube", (row[2], 0.0, row[3]), (w, 1.0, h), colour,
-                                     -float(row[4]), "y"))
-        for row in self.scene.tnt:
-            out.append(Primitive("cube", (row[0], 0.0, row[1]), (TNT_SIZE, 1.0, TNT_SIZE),
-                                 rgba(TNT), -float(row[2]), "y"))
-        for row in self.scene.pigs:
-            d = 2 * PIG_TYPES[PIG_TYPE_NAMES[int(row[0])]]
-            out.append(Primitive("sphere", (row[1], 0.0, row[2]), (d, d, d), rgba(PIG)))
-        return out
+        return primitives(self.level, self.scene)
 
     def score(self) -> dict[str, str]:
         """What the side panel shows as the score."""
@@ -415,13 +381,8 @@ class raw_env(Windowed, AECEnv):  # noqa: N801 - PettingZoo's naming
             gymnasium.logger.warn("render() called without a render_mode")
             return None
         if self.render_mode == "rgb_array":
-            from games.angry_birds.render import draw
-
-            return draw(self.level, self.scene,
-                        None if self.last_shot is None else self.last_shot.trajectory,
-                        size=self.render_size,
-                        caption=f"{self.level.name}  birds {self.birds_left}  pigs "
-                                f"{self.pigs_left}")
+            return self.scene_frame(caption=f"{self.level.name}  birds {self.birds_left}  pigs "
+                                            f"{self.pigs_left}")
         self.live_view().play(self, [self.scene_frame()])
         return None
 
