@@ -16,12 +16,12 @@ import time
 
 import numpy as np
 
-from coop_sa.arbiters import AlwaysArbiter
-from coop_sa.episode import run_episode
+from coop_sa.play.episode import run_episode
 from games.angry_birds.env import raw_env
 from games.angry_birds.levels import LEVEL_SETS, shipped_levels
 from games.angry_birds.physics import World
 from operators.angry_birds import GreedyPlayer, KnownPlayer, RandomPlayer
+from planners.baselines import AlwaysArbiter
 
 TARGETS = {"random": 0.2, "greedy": 3.0}
 

@@ -28,7 +28,7 @@ import time
 
 import numpy as np
 
-from coop_sa.momdp import TabularMOMDP, from_dense
+from coop_sa.formalism.momdp import TabularMOMDP, from_dense
 from planners.pomcp import POMCP
 
 
@@ -53,12 +53,12 @@ def tiger_momdp(noise: float = 0.15, discount: float = 0.95) -> TabularMOMDP:
 
 
 def simple_momdp(k: int) -> TabularMOMDP:
-    from games.simple_tasks import build
+    from games.simple.model import build
     return build(k=k).to_momdp()
 
 
 def uav_momdp() -> TabularMOMDP:
-    from games.uav_model import build_momdp
+    from games.uav.model import build_momdp
     return build_momdp(reachable=True)
 
 

@@ -24,18 +24,18 @@ import time
 
 import numpy as np
 
-from coop_sa.arbiters import RandomArbiter
-from coop_sa.episode import run_episode
-from coop_sa.recording import EpisodeRecorder
+from coop_sa.play.episode import run_episode
+from coop_sa.recording.recorder import EpisodeRecorder
+from planners.baselines import RandomArbiter
 
 TARGET = 0.10
 
 
 def uav_pomcp_case():
     """The UAV game as the Figure 6 experiment plays it: the MOMDP-POMCP arbiter (300 sims)."""
-    from games.uav import env
+    from games.uav.arbiters import uav_pomcp_arbiter
+    from games.uav.env import env
     from operators.uav import UAVAuto, UAVHuman
-    from planners.arbiters import uav_pomcp_arbiter
 
     arbiter = uav_pomcp_arbiter({"n_f": 5}, sims=300, c=300.0, rollout="photo-human")
     return ("uav-pomcp", env(n_f=5), lambda: {"human_0": UAVHuman(), "auto_0": UAVAuto()},
@@ -43,13 +43,13 @@ def uav_pomcp_case():
 
 
 def model_case():
-    from games.model_game import ModelGame, ModelOperator
+    from games.model.env import ModelGame, ModelOperator
     game = ModelGame()
     return "model", game, lambda: {a: ModelOperator() for a in game.operator_agents}, None
 
 
 def uav_case():
-    from games.uav import env
+    from games.uav.env import env
     from operators.uav import UAVAuto, UAVHuman
     return "uav", env(), lambda: {"human_0": UAVHuman(), "auto_0": UAVAuto()}, None
 

@@ -6,7 +6,7 @@ belief, QMDP at the node's exact belief), QMDP action priors, and DP-UCT Bellman
 the known outcome distribution. Every setting, Feng's counter-MDP policy and the exact MOMDP
 policy (the belief DP) fly the same episodes: episode i of every policy starts its world
 generator from seed (seed, i), in the UAV SA-MOMDP itself (the game's model: the same
-distribution as ``games.uav``).
+distribution as ``games.uav.env``).
 
 Figures per setting and n_f: mean petrol, the paired difference to the MDP policy and to the
 exact policy (95% CI over episodes), the *regret* (Σ over decisions of Q*(b, a*) - Q*(b, a)
@@ -24,8 +24,8 @@ import time
 
 import numpy as np
 
-from games.uav_model import HUMAN, UAVParams, cached_momdp, counter_label
-from planners.arbiters import solved_belief_dp, solved_counter_mdp
+from games.uav.arbiters import solved_belief_dp, solved_counter_mdp
+from games.uav.model import HUMAN, UAVParams, cached_momdp, counter_label
 from planners.pomcp import POMCP
 
 # (label, POMCP options); c for the paper setting is the Figure 6 config's.
@@ -52,7 +52,7 @@ def fly(model, policy, dp, seed: int, episode: int):
     x, h, b, count = model.x0, 0, model.b0.copy(), 0
     petrol = regret = 0.0
     policy.reset()
-    from coop_sa.belief import update_belief
+    from coop_sa.formalism.belief import update_belief
     while not model.terminal[x]:
         a = policy.act(x, b, count)
         q = dp.q(x, float(b[0]))

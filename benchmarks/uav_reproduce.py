@@ -21,8 +21,8 @@ import tomllib
 from pathlib import Path
 
 from coop_sa.tournament import load_config, run_tournament, timing
+from games.uav.experiment import CONFIG
 
-CONFIG = Path(__file__).resolve().parents[1] / "games" / "configs" / "uav_figure6.toml"
 FULL_RUNS = 5000
 
 

@@ -14,8 +14,8 @@ from dataclasses import dataclass
 import numpy as np
 import pymunk
 
-from coop_sa.agents import OperatorPolicy
 from coop_sa.errors import ParameterError
+from coop_sa.play.agents import OperatorPolicy
 from games.angry_birds.ballistics import (
     ANGLE_MAX,
     ANGLE_MIN,
@@ -26,8 +26,8 @@ from games.angry_birds.ballistics import (
     flight,
 )
 from games.angry_birds.env import scene_from_observation
-from games.angry_birds.levels import BLOCK_TYPE_NAMES, BLOCK_TYPES
 from games.angry_birds.physics import BIRD_RADIUS, PIG, TNT, World
+from games.angry_birds.pieces import BLOCK_TYPE_NAMES, BLOCK_TYPES
 
 
 @dataclass(frozen=True)

@@ -22,8 +22,8 @@ import numpy as np
 
 from coop_sa.errors import ParameterError, PluginError
 from games.angry_birds.env import scene_from_observation
-from games.angry_birds.levels import GROUND_Y, MATERIAL_NAMES
 from games.angry_birds.physics import BLOCK, PIG, TNT, World
+from games.angry_birds.pieces import GROUND_Y, MATERIAL_NAMES
 from operators.angry_birds import GreedyPlayer, LaunchPlayer, Shot, first_hit, pig_positions
 
 WEIGHTS = Path(__file__).with_name("angry_birds_learned.pt")

@@ -3,7 +3,7 @@
 Why operators: a person then plugs in wherever a policy does (``--unknown human-mouse``,
 ``--op human_0=human-keys``), is recorded like any other operator, and the arbiter learns
 about them from what they do. Each reads its input from the game's own window
-(``render_mode="human"``, ``coop_sa.window``), which ``coop-sa play`` opens when a person
+(``render_mode="human"``, ``coop_sa.view.window``), which ``coop-sa play`` opens when a person
 plays; while it waits the window keeps drawing at its steady frame rate, with the side panel
 and a one-line hint. The window title says "your turn" while a person is to act.
 """
@@ -15,9 +15,9 @@ from typing import Any
 
 import numpy as np
 
-from coop_sa.agents import OperatorPolicy
 from coop_sa.errors import ParameterError
-from coop_sa.panel import compose, draw_panel
+from coop_sa.play.agents import OperatorPolicy
+from coop_sa.view.panel import compose, draw_panel
 
 MAX_PULL = 3.0        # world units of pull back that give full power
 GRAB_RADIUS = 28      # pixels around the slingshot where a press grabs the bird
@@ -117,7 +117,7 @@ class HumanKeys(_Person):
     HINT = "arrows move, space takes a photo\nEsc quits"
 
     def act(self, observation: Any) -> int:
-        from operators.uav import ACTION_NAMES, PHOTO
+        from games.uav.world import ACTION_NAMES, PHOTO
 
         pg = self.env.live_view().open().pygame
         keys = {pg.K_UP: 0, pg.K_RIGHT: 1, pg.K_DOWN: 2, pg.K_LEFT: 3, pg.K_SPACE: PHOTO}

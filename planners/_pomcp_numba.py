@@ -23,7 +23,7 @@ from __future__ import annotations
 import numba as nb
 import numpy as np
 
-from coop_sa.belief import successor_beliefs_into
+from coop_sa.formalism.belief import successor_beliefs_into
 
 
 @nb.njit(cache=True, inline="always")
@@ -210,7 +210,7 @@ def _bellman_q(q, A, discount, terminal, use_prior, q_n, q_v, v_val, q_o, q_k, o
 def _outcomes(q, v, x, a, t, ptr, next_x, next_h, prob, reward, X, H, leaf_kind, v_fo,
               counts, v_b, q_o, q_k, o_x, o_p, o_r, o_child, o_b, o_val, s_x, s_joint, s_r):
     """The outcome table of Q node q = (v, a): every next observable state with P(x' | b_v, a),
-    E[r | x'], its posterior belief (the one Bayes update, coop_sa.belief) and, for QMDP
+    E[r | x'], its posterior belief (the one Bayes update, coop_sa.formalism.belief) and, for QMDP
     leaves, its QMDP value."""
     n_x = successor_beliefs_into(ptr, next_x, next_h, prob, reward, X, H, a, x,
                                  v_b[v * H:(v + 1) * H], s_x, s_joint, s_r)

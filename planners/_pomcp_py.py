@@ -12,9 +12,9 @@ import math
 
 import numpy as np
 
-from coop_sa.belief import update_belief
 from coop_sa.errors import ParameterError
-from coop_sa.momdp import TabularMOMDP
+from coop_sa.formalism.belief import update_belief
+from coop_sa.formalism.momdp import TabularMOMDP
 from planners.rollout import TableRollout, uniform_rollout
 
 REJECTION_ATTEMPTS = 100
@@ -200,7 +200,7 @@ class GenerativeBackend:
         """Kept search particles, rejection-sampling top-up, then reinvigoration: the model's
         ``reinvigorate(x, h, rng)`` local transformation of resampled particles if it has one
         (Silver & Veness, section 4), else plain resampling."""
-        from planners.pomcp import ParticleDeprivation
+        from planners._pomcp_tabular import ParticleDeprivation
 
         o, m, rng = self.o, self.m, self.o.rng
         want = o.particles

@@ -5,9 +5,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from coop_sa.belief import ImpossibleObservation, update_belief
 from coop_sa.errors import CoopSAError, ParameterError
-from coop_sa.momdp import TabularMOMDP
+from coop_sa.formalism.belief import ImpossibleObservation, update_belief
+from coop_sa.formalism.momdp import TabularMOMDP
 from planners import _pomcp_numba as K
 from planners.rollout import TableRollout
 from planners.value_iteration import fully_observable_values

@@ -18,8 +18,8 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
-from coop_sa.momdp import TabularMOMDP
-from coop_sa.sa_system import SASystem
+from coop_sa.formalism.momdp import TabularMOMDP
+from coop_sa.formalism.sa_system import SASystem
 from planners.exact import evaluate_policy, solve_exact
 from planners.value_iteration import value_iteration, vi_scores
 

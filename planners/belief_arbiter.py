@@ -8,13 +8,13 @@ respect the action mask) and differs only in how it picks an action from (x, bel
 * the **model** is a ``TabularMOMDP`` from a game's model factory (a spec file, an
   ``SASystem``, the UAV parameters), or, when none is given, the ``SASystem`` the game
   exposes as ``.system`` at ``attach(env)``;
-* the **updater** is ``coop_sa.belief.BeliefUpdater`` (exact Bayes, the one update of the
+* the **updater** is ``coop_sa.formalism.belief.BeliefUpdater`` (exact Bayes, the one update of the
   code base, with its rule for observations the model calls impossible), or, for the
   oracle, ``TrueProfiles``, which reads the game's true profiles;
 * the **policy** (``planners.policies``) maps (x, belief, t) to a model action.
 
 Built-in arbiter names are thin factories over these parts (``planners.model_arbiters`` for
-any spec-described game, ``planners.arbiters`` for the UAV game).
+any spec-described game, ``games.uav.arbiters`` for the UAV game).
 """
 
 from __future__ import annotations
@@ -25,12 +25,11 @@ from typing import Any
 
 import numpy as np
 
-from coop_sa.agents import Arbiter
-from coop_sa.belief import MISMATCH_RULES, BeliefUpdater
 from coop_sa.errors import ParameterError
-from coop_sa.momdp import TabularMOMDP
-from coop_sa.recording import operator_of
-from coop_sa.sa_system import SASystem
+from coop_sa.formalism.belief import MISMATCH_RULES, BeliefUpdater
+from coop_sa.formalism.momdp import TabularMOMDP
+from coop_sa.formalism.sa_system import SASystem
+from coop_sa.play.agents import Arbiter, operator_of
 from planners.model_sources import composed
 from planners.policies import Policy
 
@@ -92,7 +91,7 @@ def truth(profiles: dict | None = None) -> UpdaterFactory:
 
 
 def bayes(on_mismatch: str = "predict") -> UpdaterFactory:
-    """The exact Bayes updater with the given mismatch rule (``coop_sa.belief``)."""
+    """The exact Bayes updater with the given mismatch rule (``coop_sa.formalism.belief``)."""
     if on_mismatch not in MISMATCH_RULES:
         raise ParameterError(f"on_mismatch must be one of {sorted(MISMATCH_RULES)}, got "
                              f"{on_mismatch!r}")
@@ -100,7 +99,7 @@ def bayes(on_mismatch: str = "predict") -> UpdaterFactory:
 
 
 class BeliefArbiter(Arbiter):
-    """A model, a belief updater and a policy, behind the ``coop_sa.agents.Arbiter`` interface.
+    """A model, a belief updater and a policy, behind the ``coop_sa.play.agents.Arbiter`` interface.
 
     ``model`` may be None: it is then taken from the game at ``attach(env)`` (its ``.system``).
     ``updater`` makes the updater once the model is known (default: exact Bayes, mismatch

@@ -22,9 +22,9 @@ from typing import Any
 
 import numpy as np
 
-from coop_sa.belief import successors
 from coop_sa.errors import ParameterError
-from coop_sa.momdp import TabularMOMDP
+from coop_sa.formalism.belief import successors
+from coop_sa.formalism.momdp import TabularMOMDP
 
 
 @dataclass

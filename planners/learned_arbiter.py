@@ -3,7 +3,7 @@
 A policy folder holds ``policy.pt`` (a Stable-Baselines3 / sb3-contrib policy network) and
 ``arbiter.json`` (the algorithm, the game and game arguments it was trained on). The arbiter
 sees what the policy saw in training: the game's own arbiter observation, encoded as
-``coop_sa.arbiter_env`` does; it reads it from the game it is attached to (``attach(env)``,
+``coop_sa.play.arbiter_env`` does; it reads it from the game it is attached to (``attach(env)``,
 which ``run_episode`` and tournaments call), not the abstract-state label the ``Arbiter``
 interface passes. A recurrent policy keeps its LSTM state through the episode (its memory of
 the history, which the belief depends on).
@@ -19,10 +19,10 @@ from typing import Any
 
 import numpy as np
 
-from coop_sa.agents import Arbiter
-from coop_sa.arbiter_env import ObservationEncoder, arbiter_box, encoded_size
-from coop_sa.episode import ARBITER
 from coop_sa.errors import ParameterError, PluginError
+from coop_sa.play.agents import Arbiter
+from coop_sa.play.arbiter_env import ObservationEncoder, arbiter_box, encoded_size
+from coop_sa.play.episode import ARBITER
 
 # The shipped policy: UAV, default map, n_f = 5 (docs/learned_arbiter.md says how it was made).
 SHIPPED = Path(__file__).parent / "learned_policies" / "uav_nf5"

@@ -2,18 +2,19 @@
 thin factories of a ``BeliefArbiter`` (model, updater, policy) for any game whose
 ``abstract_state()`` labels are the observable-state labels of a model.
 
-The model is ``spec=PATH`` (a TOML spec of ``coop_sa.spec``), ``system=`` (an ``SASystem``) or
-``model=`` (a ``TabularMOMDP``); without them the game parameter ``spec`` (the model game's),
-and failing that the game's own ``.system`` at ``attach(env)``. ``on_mismatch`` picks the
-updater's rule for observations of probability 0 (``coop_sa.belief.MISMATCH_RULES``).
+The model is ``spec=PATH`` (a TOML spec of ``coop_sa.formalism.spec``), ``system=`` (an
+``SASystem``) or ``model=`` (a ``TabularMOMDP``); without them the game parameter ``spec``
+(the model game's), and failing that the game's own ``.system`` at ``attach(env)``.
+``on_mismatch`` picks the updater's rule for observations of probability 0
+(``coop_sa.formalism.belief.MISMATCH_RULES``).
 """
 
 from __future__ import annotations
 
 from typing import Any
 
-from coop_sa.momdp import TabularMOMDP
-from coop_sa.sa_system import SASystem
+from coop_sa.formalism.momdp import TabularMOMDP
+from coop_sa.formalism.sa_system import SASystem
 from planners.belief_arbiter import BeliefArbiter, bayes, truth
 from planners.model_sources import resolve_model
 from planners.policies import (

@@ -9,13 +9,13 @@ from functools import lru_cache
 from typing import Any
 
 from coop_sa.errors import ParameterError
-from coop_sa.momdp import TabularMOMDP
-from coop_sa.sa_system import SASystem
+from coop_sa.formalism.momdp import TabularMOMDP
+from coop_sa.formalism.sa_system import SASystem
 
 
 @lru_cache(maxsize=16)
 def _spec_system(path: str, mtime_ns: int) -> SASystem:
-    from coop_sa.spec import load_spec
+    from coop_sa.formalism.spec import load_spec
 
     return load_spec(path)
 

@@ -13,7 +13,7 @@ Solutions are computed once per model object and process (``solved``).
   observable MDP over (x, h); with the true profiles as belief it is the oracle;
 * ``POMCPPolicy``: a POMCP search (``planners.pomcp``) from (x, belief), tree reused.
 
-UAV-specific policies (Feng's counter MDP, the belief DP) live in ``planners.arbiters``.
+UAV-specific policies (Feng's counter MDP, the belief DP) live in ``games.uav.arbiters``.
 """
 
 from __future__ import annotations
@@ -23,8 +23,8 @@ from typing import Any
 import numpy as np
 
 from coop_sa.errors import ParameterError
-from coop_sa.momdp import TabularMOMDP
-from coop_sa.sa_system import SASystem
+from coop_sa.formalism.momdp import TabularMOMDP
+from coop_sa.formalism.sa_system import SASystem
 from planners.exact import ExactSolution, solve_exact
 from planners.model_sources import composed, solved
 from planners.pomcp import POMCP, ParticleDeprivation

@@ -26,7 +26,7 @@ import time
 import numpy as np
 
 from coop_sa.errors import ParameterError
-from coop_sa.momdp import TabularMOMDP
+from coop_sa.formalism.momdp import TabularMOMDP
 from planners import _pomcp_numba as K  # noqa: F401 - the compiled kernels, for inspection
 from planners._pomcp_tabular import LEAVES, ParticleDeprivation, TabularBackend
 from planners.rollout import TableRollout
@@ -266,7 +266,7 @@ class POMCP:
     def update(self, action: int, next_x, belief=None) -> None:
         """The real step (action, observed next_x) and, with reuse, the (action, next_x)
         subtree as the new root. ``belief`` is the new root belief when the caller keeps it
-        (an arbiter's ``coop_sa.belief.BeliefUpdater``); without it POMCP updates its own
+        (an arbiter's ``coop_sa.formalism.belief.BeliefUpdater``); without it POMCP updates its own
         (exact Bayes, raising ``ImpossibleObservation`` on a probability-0 observation, or the
         particle filter). A subtree whose belief differs from the given one is not reused."""
         if not 0 <= int(action) < self.n_actions:

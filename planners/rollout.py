@@ -19,7 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from coop_sa.errors import ParameterError
-from coop_sa.markov import ROW_TOLERANCE
+from coop_sa.formalism.markov import ROW_TOLERANCE
 
 RolloutCallable = Callable[[object, np.random.Generator], int]
 

@@ -1,6 +1,6 @@
 """Train an arbiter with Stable-Baselines3 / sb3-contrib on a coop-sa game (``train-arbiter``).
 
-The learner sees the game through ``coop_sa.arbiter_env.ArbiterEnv`` (its own observations
+The learner sees the game through ``coop_sa.play.arbiter_env.ArbiterEnv`` (its own observations
 and the team reward; the operators are fixed policies inside). The default algorithm is
 sb3-contrib's RecurrentPPO: the belief over hidden profiles depends on the whole history,
 and an LSTM policy can carry that history, while PPO and DQN (also offered) see only the
@@ -20,10 +20,10 @@ from typing import Any
 
 import numpy as np
 
-from coop_sa import registry
-from coop_sa.arbiter_env import ArbiterEnv
-from coop_sa.episode import run_episode
 from coop_sa.errors import ParameterError
+from coop_sa.play import registry
+from coop_sa.play.arbiter_env import ArbiterEnv
+from coop_sa.play.episode import run_episode
 from planners.learned_arbiter import META_FILE, POLICY_FILE, LearnedArbiter, algorithm_class
 
 ALGOS = ("recurrent-ppo", "ppo", "dqn")
@@ -164,7 +164,7 @@ def evaluate(config: TrainConfig, policy_dir: str, progress: bool = True) -> dic
     and the paired difference learned − reference."""
     from tqdm import tqdm
 
-    from coop_sa.tournament.stats import mean_ci
+    from coop_sa.stats import mean_ci
 
     env = make_env(config)
     arbiters = {"learned": LearnedArbiter(path=policy_dir)}

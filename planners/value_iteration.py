@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from coop_sa.errors import ParameterError
-from coop_sa.momdp import TabularMOMDP
+from coop_sa.formalism.momdp import TabularMOMDP
 
 
 @dataclass

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from coop_sa.momdp import from_dense
-from coop_sa.operator_model import OperatorModel
-from coop_sa.sa_system import SASystem
+from coop_sa.formalism.momdp import from_dense
+from coop_sa.formalism.operator_model import OperatorModel
+from coop_sa.formalism.sa_system import SASystem
 
 
 def random_rows(rng: np.random.Generator, shape: tuple[int, ...], sparsity: float = 0.3):

@@ -8,7 +8,7 @@ import json
 import pytest
 
 from coop_sa.cli import main
-from games.simple_tasks import build
+from games.simple.model import build
 from planners.analysis import analyze, format_analysis
 from planners.exact import evaluate_policy, solve_exact
 from planners.value_iteration import value_iteration

@@ -7,15 +7,15 @@ import numpy as np
 import pytest
 from pettingzoo.test import api_test, seed_test
 
-from coop_sa.arbiters import AlternateArbiter, AlwaysArbiter
-from coop_sa.episode import run_episode
 from coop_sa.errors import ParameterError
+from coop_sa.play.episode import run_episode
 from games.angry_birds import env as make_env
 from games.angry_birds import raw_env
 from games.angry_birds.env import scene_from_observation
 from games.angry_birds.levels import shipped_levels
 from games.angry_birds.physics import World
 from operators.angry_birds import GreedyPlayer, KnownPlayer, RandomPlayer
+from planners.baselines import AlternateArbiter, AlwaysArbiter
 
 
 def test_api_test():
@@ -157,8 +157,8 @@ def test_rgb_render_draws_the_scene():
 
 _TRACE = """
 import hashlib
-from coop_sa.arbiters import AlternateArbiter
-from coop_sa.episode import run_episode
+from planners.baselines import AlternateArbiter
+from coop_sa.play.episode import run_episode
 from games.angry_birds.env import raw_env
 from operators.angry_birds import GreedyPlayer, RandomPlayer
 e = raw_env()

@@ -13,9 +13,9 @@ from collections import Counter, defaultdict
 import numpy as np
 import pytest
 
-from coop_sa.log_reader import read_logs
-from coop_sa.recording import operator_of
-from coop_sa.spec import load_spec
+from coop_sa.formalism.spec import load_spec
+from coop_sa.play.agents import operator_of
+from coop_sa.recording.reader import read_logs
 from games.angry_birds.experiment import (
     IDENTITIES,
     PRIOR,
@@ -144,7 +144,7 @@ def test_evaluation_config_points_at_the_model(tmp_path):
 
 
 def test_game_tells_the_oracle_the_identity(run):
-    from coop_sa.episode import run_episode
+    from coop_sa.play.episode import run_episode
     from games.angry_birds.env import env as make_env
     from operators.angry_birds import GreedyPlayer, KnownPlayer
     from planners.model_arbiters import oracle_arbiter

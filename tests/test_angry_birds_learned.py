@@ -8,8 +8,7 @@ import pytest
 
 pytest.importorskip("torch")
 
-from coop_sa.arbiters import AlwaysArbiter  # noqa: E402
-from coop_sa.episode import run_episode  # noqa: E402
+from coop_sa.play.episode import run_episode  # noqa: E402
 from games.angry_birds import env as make_env  # noqa: E402
 from games.angry_birds.env import scene_from_observation  # noqa: E402
 from games.angry_birds.physics import World  # noqa: E402
@@ -23,6 +22,7 @@ from operators.angry_birds_learned import (  # noqa: E402
     features,
     train,
 )
+from planners.baselines import AlwaysArbiter  # noqa: E402
 
 
 def test_shipped_weights_play_a_game():

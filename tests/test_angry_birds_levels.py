@@ -11,9 +11,7 @@ import pytest
 
 from games.angry_birds.generator import STABLE_SECONDS, generate, shipped_level
 from games.angry_birds.levels import (
-    GROUND_Y,
     LEVEL_SETS,
-    LevelError,
     dumps_level,
     load_level,
     parse_level,
@@ -21,6 +19,7 @@ from games.angry_birds.levels import (
     shipped_levels,
 )
 from games.angry_birds.physics import World
+from games.angry_birds.pieces import GROUND_Y, LevelError
 
 # A Science Birds file as the platform writes it: utf-16 declaration, unclosed Camera and
 # Slingshot, attribute spelling of the generator.

@@ -13,13 +13,13 @@ import numpy as np
 import pymunk
 import pytest
 
-from coop_sa import registry
 from coop_sa.errors import ParameterError, PluginError
+from coop_sa.play import registry
 from games.angry_birds import env as make_env
 from games.angry_birds.ballistics import aim, flight
-from games.angry_birds.levels import BLOCK_TYPE_NAMES as BLOCK_NAMES
 from games.angry_birds.levels import parse_level
 from games.angry_birds.physics import DAMPING, DT, GRAVITY, PIG, V_MAX, World
+from games.angry_birds.pieces import BLOCK_TYPE_NAMES as BLOCK_NAMES
 from operators.angry_birds import KnownPlayer, RandomPlayer, Shot, first_hit, shots_at
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -273,9 +273,9 @@ def test_greedy_beats_known_on_competition_levels():
     the lower end of the paired 95% t interval is above 0 (30 games)."""
     from scipy import stats
 
-    from coop_sa.arbiters import AlwaysArbiter
-    from coop_sa.episode import run_episode
+    from coop_sa.play.episode import run_episode
     from operators.angry_birds import GreedyPlayer
+    from planners.baselines import AlwaysArbiter
 
     e = make_env(level_set="competition")
     diffs = []

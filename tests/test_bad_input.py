@@ -15,7 +15,7 @@ from coop_sa.cli import main
 
 ROOT = Path(__file__).resolve().parent.parent
 PLUGIN = '''
-from coop_sa.agents import Arbiter, OperatorPolicy
+from coop_sa.play.agents import Arbiter, OperatorPolicy
 
 
 class FloatArbiter(Arbiter):

@@ -12,16 +12,17 @@ import numpy as np
 import pytest
 from scipy import stats
 
-from coop_sa.arbiters import RandomArbiter
 from coop_sa.cli import main
 from coop_sa.errors import ParameterError
-from coop_sa.estimation import count_transitions, estimate, estimate_episodes
-from coop_sa.log_reader import read_logs
-from coop_sa.operator_model import OperatorModel
-from coop_sa.recording import EpisodeRecorder
-from coop_sa.sa_system import SASystem
-from coop_sa.spec import dumps_spec, load_spec
-from games.model_game import ModelGame, ModelOperator
+from coop_sa.estimation.counts import count_transitions
+from coop_sa.estimation.estimate import estimate, estimate_episodes
+from coop_sa.formalism.operator_model import OperatorModel
+from coop_sa.formalism.sa_system import SASystem
+from coop_sa.formalism.spec import dumps_spec, load_spec
+from coop_sa.recording.reader import read_logs
+from coop_sa.recording.recorder import EpisodeRecorder
+from games.model.env import ModelGame, ModelOperator
+from planners.baselines import RandomArbiter
 
 STATES = ("A", "B", "C", "T")
 
@@ -154,7 +155,7 @@ def test_interval_exact_coverage_against_binomial():
     rng = np.random.default_rng(7)
     p = np.array([0.3, 0.5, 0.2])
     n, reps = 40, 4000
-    from coop_sa.estimation import _posterior
+    from coop_sa.estimation.counts import _posterior
     covered = 0
     for _ in range(reps):
         c = rng.multinomial(n, p)

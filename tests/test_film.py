@@ -61,7 +61,7 @@ def test_replay_render_films_a_whole_angry_birds_game_with_the_bird_in_flight(tm
 
 
 def test_replay_render_films_every_uav_step_and_consecutive_frames_differ(tmp_path, capsys):
-    from coop_sa.log_reader import read_logs
+    from coop_sa.recording.reader import read_logs
 
     logs = record_uav(tmp_path)
     out = tmp_path / "uav.gif"

@@ -10,10 +10,10 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from coop_sa.belief import ImpossibleObservation, observation_distribution, update_belief
 from coop_sa.errors import SpecError
-from coop_sa.markov import MarkovChain
-from coop_sa.operator_model import OperatorModel
+from coop_sa.formalism.belief import ImpossibleObservation, observation_distribution, update_belief
+from coop_sa.formalism.markov import MarkovChain
+from coop_sa.formalism.operator_model import OperatorModel
 from tests.helpers import random_momdp, random_system
 
 
@@ -71,7 +71,7 @@ def test_composition_matches_explicit_product(seed, hidden):
 
 def test_simple_example_equations_3_and_4():
     """Two operators, human hidden: Eq 3 (robot acts, human dormant) and Eq 4."""
-    from games.simple_tasks import build
+    from games.simple.model import build
 
     model = build(k=2).to_momdp()
     T = model.dense_transition()
@@ -154,8 +154,8 @@ def test_markov_chain_and_operator_validation():
 
 
 def test_updater_counts_mismatches_and_applies_each_rule():
-    from coop_sa.belief import BeliefUpdater, predicted_hidden
-    from games.simple_tasks import build
+    from coop_sa.formalism.belief import BeliefUpdater, predicted_hidden
+    from games.simple.model import build
 
     model = build(k=2).to_momdp()
     x, a = model.x0, 0

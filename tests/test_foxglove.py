@@ -53,7 +53,7 @@ def test_foxglove_channels_validate_against_the_official_schemas(game, tmp_path)
     validator = jsonschema.Draft202012Validator(official("SceneUpdate"))
     for msg in scenes:
         validator.validate(msg)
-    from coop_sa.log_reader import read_logs
+    from coop_sa.recording.reader import read_logs
 
     ep = read_logs([tmp_path])[0]
     assert len(scenes) == len(ep.operator_steps) + 1       # the start, then every step
@@ -73,6 +73,6 @@ def test_foxglove_channels_validate_against_the_official_schemas(game, tmp_path)
 
 
 def test_the_shipped_schema_is_foxglove_s_own():
-    from coop_sa.foxglove import scene_schema
+    from coop_sa.recording.foxglove import scene_schema
 
     assert scene_schema() == official("SceneUpdate")

@@ -10,16 +10,17 @@ import json
 import numpy as np
 import pytest
 
-from coop_sa.arbiters import RandomArbiter
 from coop_sa.cli import main
-from coop_sa.estimation import count_transitions, estimate, pooled_rate
-from coop_sa.latent import LatentParams, e_step, latent_data
-from coop_sa.log_reader import read_logs
-from coop_sa.operator_model import OperatorModel
-from coop_sa.recording import EpisodeRecorder
-from coop_sa.sa_system import SASystem
-from coop_sa.spec import load_spec
-from games.model_game import ModelGame, ModelOperator
+from coop_sa.estimation.counts import count_transitions, pooled_rate
+from coop_sa.estimation.estimate import estimate
+from coop_sa.estimation.latent import LatentParams, e_step, latent_data
+from coop_sa.formalism.operator_model import OperatorModel
+from coop_sa.formalism.sa_system import SASystem
+from coop_sa.formalism.spec import load_spec
+from coop_sa.recording.reader import read_logs
+from coop_sa.recording.recorder import EpisodeRecorder
+from games.model.env import ModelGame, ModelOperator
+from planners.baselines import RandomArbiter
 
 STATES = ("t1", "t2", "t3", "T")
 CAREFUL, SLOPPY, ROBOT = 0.9, 0.4, 0.6     # success: move on; failure: try the task again
@@ -196,7 +197,7 @@ def test_markov_policy_evaluation_matches_the_belief_tree():
     """On the (acyclic) simple example the chain evaluation equals the exact belief-tree
     evaluation of the same MDP policy; on a cyclic model it equals the tree at a long finite
     horizon, which the tree can still unroll."""
-    from games.simple_tasks import build
+    from games.simple.model import build
     from planners.exact import evaluate_policy
     from planners.value_iteration import evaluate_markov_policy, value_iteration
 

@@ -16,11 +16,11 @@ pytest.importorskip("sb3_contrib")
 from gymnasium.utils.env_checker import check_env as gymnasium_check_env  # noqa: E402
 from stable_baselines3.common.env_checker import check_env as sb3_check_env  # noqa: E402
 
-from coop_sa.arbiter_env import encode_observation  # noqa: E402
-from coop_sa.arbiters import AlwaysArbiter  # noqa: E402
 from coop_sa.cli import main  # noqa: E402
-from coop_sa.episode import run_episode  # noqa: E402
 from coop_sa.errors import ParameterError  # noqa: E402
+from coop_sa.play.arbiter_env import encode_observation  # noqa: E402
+from coop_sa.play.episode import run_episode  # noqa: E402
+from planners.baselines import AlwaysArbiter  # noqa: E402
 from planners.learned_arbiter import SHIPPED, LearnedArbiter, load_policy  # noqa: E402
 from planners.train_arbiter import TrainConfig, make_env  # noqa: E402
 
@@ -108,7 +108,7 @@ def test_shipped_policy_plays_uav(capsys):
 
 
 def test_learned_arbiter_in_the_figure6_tournament(tmp_path, capsys):
-    config = tomllib.loads((ROOT / "games/configs/uav_figure6.toml").read_text())
+    config = tomllib.loads((ROOT / "games/uav/configs/uav_figure6.toml").read_text())
     config["arbiters"]["learned"] = {"name": "learned-arbiter"}
     config["sweep"]["n_f"] = [5]
     path = tmp_path / "uav_learned.toml"

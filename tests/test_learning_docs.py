@@ -36,7 +36,7 @@ def test_the_loop_runs_as_written(tmp_path):
     report = json.loads((tmp_path / "pilot.estimate.json").read_text())["operators"]["human"]
     assert report["latent"] and report["labels"] == ["careful", "sloppy"]
     assert report["dynamics"]["fit"]["converged"] and report["episodes"] == 400
-    from coop_sa.spec import load_spec
+    from coop_sa.formalism.spec import load_spec
 
     est, true = load_spec(tmp_path / "pilot.toml"), load_spec(tmp_path / "pilot-true.toml")
     assert est.operator("human").hidden and true.operator("human").hidden

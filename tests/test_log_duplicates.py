@@ -8,7 +8,7 @@ import json
 import shutil
 
 from coop_sa.cli import main
-from coop_sa.log_reader import read_logs
+from coop_sa.recording.reader import read_logs
 from tests.test_tournament_cli import CONFIG
 
 

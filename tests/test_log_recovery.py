@@ -6,12 +6,13 @@ from __future__ import annotations
 import pytest
 from mcap.reader import make_reader
 
-from coop_sa.arbiters import RandomArbiter
 from coop_sa.cli import main
-from coop_sa.log_reader import read_log
-from coop_sa.log_recovery import recover
-from coop_sa.recording import EpisodeRecorder, LogError
-from games.model_game import ModelGame, ModelOperator
+from coop_sa.recording.format import LogError
+from coop_sa.recording.reader import read_log
+from coop_sa.recording.recorder import EpisodeRecorder
+from coop_sa.recording.recovery import recover
+from games.model.env import ModelGame, ModelOperator
+from planners.baselines import RandomArbiter
 
 EPISODES = 20
 

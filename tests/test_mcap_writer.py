@@ -1,4 +1,5 @@
-"""coop_sa.mcap_writer against the reference: the mcap library's own Writer, byte for byte."""
+"""coop_sa.recording.mcap_writer against the reference: the mcap library's own Writer, byte
+for byte."""
 
 from __future__ import annotations
 
@@ -12,7 +13,7 @@ from mcap.stream_reader import StreamReader
 from mcap.writer import CompressionType
 from mcap.writer import Writer as LibraryWriter
 
-from coop_sa.mcap_writer import Writer
+from coop_sa.recording.mcap_writer import Writer
 
 LIBRARY = {"none": CompressionType.NONE, "lz4": CompressionType.LZ4,
            "zstd": CompressionType.ZSTD}

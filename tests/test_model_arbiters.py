@@ -14,12 +14,12 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
-from coop_sa import registry
-from coop_sa.belief import ImpossibleObservation
-from coop_sa.episode import run_episode
-from coop_sa.spec import dumps_spec
-from games.model_game import ModelGame, ModelOperator
-from games.simple_tasks import build
+from coop_sa.formalism.belief import ImpossibleObservation
+from coop_sa.formalism.spec import dumps_spec
+from coop_sa.play import registry
+from coop_sa.play.episode import run_episode
+from games.model.env import ModelGame, ModelOperator
+from games.simple.model import build
 from planners.exact import evaluate_policy, solve_exact
 from planners.model_arbiters import (
     exact_arbiter,

@@ -8,14 +8,14 @@ import numpy as np
 import pytest
 from pettingzoo.test import api_test, seed_test
 
-from coop_sa import registry
-from coop_sa.arbiters import AlwaysArbiter, RandomArbiter
-from coop_sa.episode import run_episode
 from coop_sa.errors import ParameterError
-from coop_sa.operator_model import OperatorModel
-from coop_sa.sa_system import SASystem
-from games.model_game import ModelGame, ModelOperator
-from games.simple_tasks import build
+from coop_sa.formalism.operator_model import OperatorModel
+from coop_sa.formalism.sa_system import SASystem
+from coop_sa.play import registry
+from coop_sa.play.episode import run_episode
+from games.model.env import ModelGame, ModelOperator
+from games.simple.model import build
+from planners.baselines import AlwaysArbiter, RandomArbiter
 
 
 def visible_profiles_system() -> SASystem:

@@ -28,7 +28,7 @@ def test_interval_respects_the_metric_bounds():
 
 def test_play_finds_a_plugin_in_the_current_folder(tmp_path, monkeypatch, capsys):
     (tmp_path / "here_arbiter.py").write_text(
-        "from coop_sa.arbiters import AlwaysArbiter\n\n"
+        "from planners.baselines import AlwaysArbiter\n\n"
         "class Robot(AlwaysArbiter):\n    def __init__(self):\n        super().__init__(1)\n")
     monkeypatch.chdir(tmp_path)
     assert main(["play", "model", "--op", "human_0=model-operator", "--op",

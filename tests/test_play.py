@@ -8,7 +8,7 @@ import json
 import pytest
 
 from coop_sa.cli import main
-from coop_sa.log_reader import read_logs
+from coop_sa.recording.reader import read_logs
 
 
 @pytest.fixture
@@ -42,12 +42,12 @@ def test_play_records_each_episode(spec, tmp_path, capsys):
 def test_arbiter_args_reach_the_arbiter(spec, capsys):
     """AlwaysArbiter(index=1) puts the robot in control: the expected return is
     -5 * 0.3 - 20 * 0.35 = -8.5, and each game is -0, -5, -20 or -25."""
-    assert main(play(spec, "--arbiter", "coop_sa.arbiters:AlwaysArbiter", "--arbiter-arg",
+    assert main(play(spec, "--arbiter", "planners.baselines:AlwaysArbiter", "--arbiter-arg",
                      "index=1", "--games", "400", "--no-record")) == 0
     summary = json.loads(capsys.readouterr().out)
     assert set(summary["rewards"]) <= {0.0, -5.0, -20.0, -25.0}
     se = summary["ci95"] / 1.966   # t quantile for 399 degrees of freedom
     assert abs(summary["mean_reward"] + 8.5) < 4 * se
-    assert main(play(spec, "--arbiter", "coop_sa.arbiters:AlwaysArbiter", "--arbiter-arg",
+    assert main(play(spec, "--arbiter", "planners.baselines:AlwaysArbiter", "--arbiter-arg",
                      "colour=1", "--games", "1", "--no-record")) == 2
     assert "rejected its arguments ['colour']" in capsys.readouterr().err

@@ -2,7 +2,7 @@
 
 Ground truth is exact: hand-derived values of the simple example (Q(human) = -8.3,
 Q(robot) = -8.5 at k = 2), deterministic models whose returns are known, and the exact Bayes
-update of ``coop_sa.belief``.
+update of ``coop_sa.formalism.belief``.
 """
 
 from __future__ import annotations
@@ -15,10 +15,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from coop_sa.belief import ImpossibleObservation, update_belief
 from coop_sa.errors import ParameterError
-from coop_sa.momdp import from_dense
-from games.simple_tasks import build
+from coop_sa.formalism.belief import ImpossibleObservation, update_belief
+from coop_sa.formalism.momdp import from_dense
+from games.simple.model import build
 from planners import pomcp as pomcp_module
 from planners.pomcp import POMCP, ParticleDeprivation, default_depth
 from planners.rollout import TableRollout
@@ -146,7 +146,7 @@ def test_seeded_runs_are_bit_for_bit_reproducible(k3):
 
 
 def test_seeded_run_is_reproducible_across_processes(k3):
-    script = ("from games.simple_tasks import build; from planners.pomcp import POMCP; "
+    script = ("from games.simple.model import build; from planners.pomcp import POMCP; "
               "m = build(k=3).to_momdp(); p = POMCP(m, sims=5000, seed=7); a = p.search(); "
               "p.update(a, m.obs_index('s1')); p.search(); print(repr(p.root_stats()))")
     root = Path(__file__).resolve().parents[1]
@@ -377,7 +377,7 @@ def test_full_state_rollout_follows_the_oracle_policy():
     """A full-state rollout table is read at row x*H + h: from (t1, h) the oracle rollout's
     mean return is the oracle's value, -8.5 for a novice (robot twice) and -6 for an expert
     (human twice)."""
-    from games.simple_tasks import build
+    from games.simple.model import build
     from planners import _pomcp_numba as kernels
     from planners.rollout import oracle_rollout
 

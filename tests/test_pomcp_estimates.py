@@ -1,6 +1,7 @@
 """POMCP's value estimates, priors, node beliefs and Bellman backups against ground truth.
 
-* Node beliefs are the exact Bayes posterior of ``coop_sa.belief`` along the node's history.
+* Node beliefs are the exact Bayes posterior of ``coop_sa.formalism.belief`` along the node's
+  history.
 * With Bellman backups (DP-UCT) over a fully expanded finite tree, the root Q values *are* the
   exact MOMDP's Q values (the backup is the exact belief-MDP recursion), to rounding.
 * The QMDP leaf and priors read the fully observable MDP's values: checked against value
@@ -13,9 +14,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from coop_sa.belief import update_belief
 from coop_sa.errors import ParameterError
-from games.simple_tasks import build
+from coop_sa.formalism.belief import update_belief
+from games.simple.model import build
 from planners import pomcp as pomcp_module
 from planners.exact import solve_exact
 from planners.pomcp import POMCP

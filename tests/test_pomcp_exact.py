@@ -18,7 +18,7 @@ from functools import cache
 import numpy as np
 import pytest
 
-from games.simple_tasks import SimpleTaskParams, build
+from games.simple.model import SimpleTaskParams, build
 from planners.exact import solve_exact
 from planners.pomcp import POMCP
 from tests.helpers import random_system

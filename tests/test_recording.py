@@ -10,22 +10,17 @@ import numpy as np
 import pytest
 from mcap.reader import NonSeekingReader, make_reader
 
-from coop_sa.agents import Arbiter
-from coop_sa.arbiters import AlwaysArbiter, RandomArbiter
-from coop_sa.belief import update_belief
 from coop_sa.cli import main
 from coop_sa.cli.record_options import add_record_arguments, recorder_from_args
 from coop_sa.errors import CoopSAError, PluginError
-from coop_sa.log_reader import log_files, read_log, read_logs, replay_episode
-from coop_sa.provenance import episode_id
-from coop_sa.recording import (
-    DEFAULT_DIR,
-    SCHEMAS,
-    EpisodeRecorder,
-    LogError,
-    run_recorded,
-)
-from games.model_game import ModelGame, ModelOperator
+from coop_sa.formalism.belief import update_belief
+from coop_sa.play.agents import Arbiter
+from coop_sa.play.provenance import episode_id
+from coop_sa.recording.format import SCHEMAS, LogError
+from coop_sa.recording.reader import log_files, read_log, read_logs, replay_episode
+from coop_sa.recording.recorder import DEFAULT_DIR, EpisodeRecorder, run_recorded
+from games.model.env import ModelGame, ModelOperator
+from planners.baselines import AlwaysArbiter, RandomArbiter
 
 
 class BayesArbiter(Arbiter):
@@ -116,9 +111,10 @@ def test_lean_steps_read_back_as_every_field(chained):
     """The lean /steps message (stored columns, profile changes) is read back into the
     same per-step dicts format 2 stored in full, whether or not the states chain; format 4
     stores the decision times as whole nanoseconds, format 3 (still read) as seconds."""
-    from coop_sa.episode import Step
-    from coop_sa.log_reader import _steps_of
-    from coop_sa.recording import FORMAT, steps_message
+    from coop_sa.play.episode import Step
+    from coop_sa.recording.format import FORMAT
+    from coop_sa.recording.reader import _steps_of
+    from coop_sa.recording.recorder import steps_message
 
     rng = np.random.default_rng(3)
     states = ["x0", "x1", "x2", "x3", "x4", "x5", "x6"]
@@ -162,8 +158,8 @@ def test_episode_content_and_belief(tmp_path):
         assert h["profiles"]["human"] in ("novice", "expert")
         # built by hand, not through the registry: logged under module:Class
         assert h["operators"][0] == {"agent": "human_0", "operator": "human",
-                                     "policy": "games.model_game:ModelOperator",
-                                     "source": {"name": "games.model_game:ModelOperator",
+                                     "policy": "games.model.env:ModelOperator",
+                                     "source": {"name": "games.model.env:ModelOperator",
                                                 "kwargs": {}},
                                      "profile": h["profiles"]["human"]}
         assert h["episode_id"] == episode_id(h) and len(h["episode_id"]) == 20
@@ -300,7 +296,7 @@ def test_damaged_files_are_one_line_at_the_cli(damaged, capsys):
 
 
 def test_message_encoding_is_plain_json():
-    from coop_sa.recording import dumps
+    from coop_sa.recording.format import dumps
     base = {"index": 3, "round": 1, "agent": "human_0", "action": 2, "state_before": 'a"b\\c',
             "state_after": "é|x", "rewards": {"arbiter_0": -0.1, "human_0": 1e-300},
             "reward": -0.1}
@@ -313,7 +309,7 @@ def test_message_encoding_is_plain_json():
 
 
 def test_run_mode_marks_a_failed_episode_incomplete(tmp_path):
-    from coop_sa.estimation import count_transitions
+    from coop_sa.estimation.counts import count_transitions
 
     class BoomLater(ModelOperator):
         def act(self, observation):
@@ -347,7 +343,7 @@ def test_two_recorders_in_one_run_folder_do_not_collide(tmp_path):
 def test_format_1_logs_still_read(tmp_path):
     from mcap.writer import Writer
 
-    from coop_sa.recording import dumps
+    from coop_sa.recording.format import dumps
     # a format-1 file: one /step message per step, one /belief per operator step
     path = tmp_path / "old.mcap"
     with open(path, "wb") as f:
@@ -374,8 +370,8 @@ def test_format_1_logs_still_read(tmp_path):
 def test_true_profiles_are_read_once_a_step_and_must_be_new_dicts(tmp_path):
     """The profiles after each step come from one ``current_profiles()`` call a step; a game
     that hands out its own dict (so every step would show the last truth) is refused."""
-    from coop_sa.episode import run_episode
-    from games.uav import env
+    from coop_sa.play.episode import run_episode
+    from games.uav.env import env
     from operators.uav import UAVAuto, UAVHuman
 
     game = env()

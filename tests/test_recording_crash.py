@@ -14,23 +14,25 @@ from pathlib import Path
 import numpy as np
 from mcap.reader import make_reader
 
-from coop_sa.arbiters import RandomArbiter
 from coop_sa.cli import main
-from coop_sa.log_reader import read_log
-from coop_sa.log_recovery import default_output, recover, salvage
-from coop_sa.recording import EpisodeRecorder, LogError
-from games.model_game import ModelGame, ModelOperator
+from coop_sa.recording.format import LogError
+from coop_sa.recording.reader import read_log
+from coop_sa.recording.recorder import EpisodeRecorder
+from coop_sa.recording.recovery import default_output, recover, salvage
+from games.model.env import ModelGame, ModelOperator
+from planners.baselines import RandomArbiter
 
 ROOT = Path(__file__).resolve().parents[1]
 
 SCRIPT = textwrap.dedent("""
     import sys, time
     import numpy as np
-    from coop_sa.arbiters import RandomArbiter
-    from coop_sa.operator_model import OperatorModel
-    from coop_sa.recording import EpisodeRecorder, LogError
-    from coop_sa.sa_system import SASystem
-    from games.model_game import ModelGame, ModelOperator
+    from planners.baselines import RandomArbiter
+    from coop_sa.formalism.operator_model import OperatorModel
+    from coop_sa.recording.format import LogError
+    from coop_sa.recording.recorder import EpisodeRecorder
+    from coop_sa.formalism.sa_system import SASystem
+    from games.model.env import ModelGame, ModelOperator
 
     class Slow(ModelOperator):
         def act(self, observation):

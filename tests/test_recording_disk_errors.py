@@ -8,12 +8,12 @@ import os
 
 import pytest
 
-import coop_sa.mcap_file as mcap_file
-from coop_sa.arbiters import RandomArbiter
+import coop_sa.recording.mcap_file as mcap_file
 from coop_sa.errors import CoopSAError
-from coop_sa.log_reader import read_log
-from coop_sa.recording import EpisodeRecorder
-from games.model_game import ModelGame, ModelOperator
+from coop_sa.recording.reader import read_log
+from coop_sa.recording.recorder import EpisodeRecorder
+from games.model.env import ModelGame, ModelOperator
+from planners.baselines import RandomArbiter
 
 _write = os.write
 
@@ -92,5 +92,5 @@ def test_run_file_that_cannot_be_finished_at_exit_is_one_line(tmp_path, monkeypa
     assert len(err) == 1 and "No space left" in err[0] and str(part) in err[0]
     assert "coop-sa logs recover" in err[0]
     monkeypatch.undo()
-    from coop_sa.log_recovery import recover
+    from coop_sa.recording.recovery import recover
     assert recover(part).complete_episodes == 2

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from coop_sa.errors import ParameterError
-from games.simple_tasks import SimpleTaskParams, build
+from games.simple.model import SimpleTaskParams, build
 from planners.exact import evaluate_policy, format_policy, solve_exact
 from planners.value_iteration import value_iteration
 from tests.helpers import random_momdp

@@ -12,8 +12,8 @@ import pytest
 
 from coop_sa.cli import main
 from coop_sa.errors import SpecError
-from coop_sa.spec import dumps_spec, load_spec, parse_spec
-from games.simple_tasks import build
+from coop_sa.formalism.spec import dumps_spec, load_spec, parse_spec
+from games.simple.model import build
 from planners.exact import solve_exact
 from tests.helpers import random_system
 

@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 
 from coop_sa.cli import main
-from coop_sa.spec import load_spec
-from games.uav_model import UAVParams, build_system
+from coop_sa.formalism.spec import load_spec
+from games.uav.model import UAVParams, build_system
 
 
 def test_spec_uav_round_trips_to_the_built_in_model(tmp_path, capsys):

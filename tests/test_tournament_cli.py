@@ -34,8 +34,8 @@ human_0 = {{ name = "{FX}:Sloppy" }}
 robot_0 = "{FX}:Careful"
 
 [arbiters]
-robot = {{ name = "coop_sa.arbiters:AlwaysArbiter", index = 1 }}
-random = {{ name = "coop_sa.arbiters:RandomArbiter" }}
+robot = {{ name = "planners.baselines:AlwaysArbiter", index = 1 }}
+random = {{ name = "planners.baselines:RandomArbiter" }}
 
 [run]
 episodes = {EPISODES}
@@ -119,7 +119,7 @@ def test_episodes_option_and_in_process_run(tmp_path, capsys):
     rows = json.loads((out / "summary.json").read_text())
     assert all(r["runs"] == 12 for r in rows) and len(rows) == 4
     # every episode played was recorded, with its cell and arbiter, in per-batch files
-    from coop_sa.log_reader import read_logs
+    from coop_sa.recording.reader import read_logs
 
     episodes = read_logs([tmp_path / "logs"])
     assert len(episodes) == 48

@@ -22,7 +22,7 @@ from pathlib import Path
 
 import pytest
 
-from coop_sa.log_reader import read_logs
+from coop_sa.recording.reader import read_logs
 from tests.procs import alive, children, kill, name
 
 pytest.importorskip("ray")
@@ -44,7 +44,7 @@ human_0 = "model-operator"
 robot_0 = "model-operator"
 
 [arbiters]
-robot = {{ name = "coop_sa.arbiters:AlwaysArbiter", index = 1 }}
+robot = {{ name = "planners.baselines:AlwaysArbiter", index = 1 }}
 slow = {{ name = "{FX}:SlowRandom", sleep = 0.01 }}
 mdp = "mdp-vi"
 

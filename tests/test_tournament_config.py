@@ -10,7 +10,7 @@ from coop_sa.errors import CoopSAError, PluginError, SpecError
 from coop_sa.tournament import load_config
 
 FX = "tests.tournament_fixture"
-ALWAYS = "coop_sa.arbiters:AlwaysArbiter"
+ALWAYS = "planners.baselines:AlwaysArbiter"
 
 
 def base() -> dict:

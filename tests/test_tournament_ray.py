@@ -24,8 +24,8 @@ def test_ray_backend_matches_in_process(tmp_path, local_ray):
         "name": "ray-test", "game": f"{FX}:env", "sweep": {"k": [1, 3]},
         "operators": {"human_0": {"name": [f"{FX}:Careful", f"{FX}:Sloppy"]},
                       "robot_0": f"{FX}:Careful"},
-        "arbiters": {"robot": {"name": "coop_sa.arbiters:AlwaysArbiter", "index": 1},
-                     "random": "coop_sa.arbiters:RandomArbiter",
+        "arbiters": {"robot": {"name": "planners.baselines:AlwaysArbiter", "index": 1},
+                     "random": "planners.baselines:RandomArbiter",
                      "last": f"{FX}:LastToRobot"},
         "run": {"episodes": 20, "batch": 7, "baseline": "robot", "metric": "failures"}})
     on_ray = run_tournament(cfg, tmp_path / "ray.jsonl", workers=2, backend="ray",
@@ -44,7 +44,7 @@ def test_ray_worker_errors_are_one_clear_line(tmp_path, local_ray):
     cfg = load_config({
         "game": f"{FX}:env", "operators": {"human_0": f"{FX}:Careful",
                                            "robot_0": f"{FX}:Careful"},
-        "arbiters": {"robot": {"name": "coop_sa.arbiters:AlwaysArbiter", "index": 1}},
+        "arbiters": {"robot": {"name": "planners.baselines:AlwaysArbiter", "index": 1}},
         "run": {"episodes": 3, "metric": "petrol"}})
     with pytest.raises(PluginError) as info:
         run_tournament(cfg, tmp_path / "s.jsonl", workers=2, backend="ray", progress=False)

@@ -13,7 +13,7 @@ from coop_sa.tournament import load_config, run_tournament, summarize
 from tests.tournament_fixture import LastToRobot
 
 FX = "tests.tournament_fixture"
-ALWAYS = "coop_sa.arbiters:AlwaysArbiter"
+ALWAYS = "planners.baselines:AlwaysArbiter"
 TIMING = ("plan_seconds", "sim_seconds")
 
 

@@ -15,7 +15,7 @@ from pathlib import Path
 import pytest
 
 from coop_sa.cli import main
-from coop_sa.log_reader import read_logs
+from coop_sa.recording.reader import read_logs
 from tests.procs import alive, children, kill
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -37,8 +37,8 @@ human_0 = "{FX}:Sloppy"
 robot_0 = "{FX}:Careful"
 
 [arbiters]
-robot = {{ name = "coop_sa.arbiters:AlwaysArbiter", index = 1 }}
-random = "coop_sa.arbiters:RandomArbiter"
+robot = {{ name = "planners.baselines:AlwaysArbiter", index = 1 }}
+random = "planners.baselines:RandomArbiter"
 
 [run]
 episodes = {EPISODES}

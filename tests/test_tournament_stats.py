@@ -14,7 +14,7 @@ from coop_sa.errors import ParameterError
 from coop_sa.tournament import format_table, load_config, plot_sweep, summarize, write_tables
 
 FX = "tests.tournament_fixture"
-ALWAYS = "coop_sa.arbiters:AlwaysArbiter"
+ALWAYS = "planners.baselines:AlwaysArbiter"
 # Student t quantiles t_{0.975, df} from a printed table.
 T975 = {1: 12.7062, 3: 3.18245}
 

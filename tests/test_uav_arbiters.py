@@ -7,12 +7,9 @@ import numpy as np
 import pytest
 from scipy import stats
 
-from coop_sa.episode import policy_rngs, run_episode
 from coop_sa.errors import ParameterError
-from games.uav import raw_env
-from games.uav_model import UAVParams, cached_momdp
-from operators.uav import UAVAuto, UAVHuman
-from planners.arbiters import (
+from coop_sa.play.episode import policy_rngs, run_episode
+from games.uav.arbiters import (
     solved_belief_dp,
     uav_exact_arbiter,
     uav_mdp_vi_arbiter,
@@ -21,6 +18,9 @@ from planners.arbiters import (
     uav_pomcp_arbiter,
     uav_qmdp_arbiter,
 )
+from games.uav.env import raw_env
+from games.uav.model import UAVParams, cached_momdp
+from operators.uav import UAVAuto, UAVHuman
 from planners.exact import solve_exact
 from planners.value_iteration import fully_observable_values
 
@@ -167,7 +167,7 @@ def test_belief_dp_values_unchanged_by_the_sasystem_model(n_f):
     np.testing.assert_allclose(dp.q(x0, 1.0), q0, atol=1e-9, rtol=0)
     np.testing.assert_allclose(dp.q(dp.m.obs_index("W2|1000"), 0.7), qm, atol=1e-9, rtol=0)
     if n_f in OLD_ORACLE_AND_COUNTER:
-        from planners.arbiters import CounterMDPPolicy
+        from games.uav.arbiters import CounterMDPPolicy
 
         oracle, counter = OLD_ORACLE_AND_COUNTER[n_f]
         assert fully_observable_values(dp.m).V[0, x0 * 2] == pytest.approx(oracle, abs=1e-9)
@@ -192,8 +192,8 @@ def test_qmdp_arbiter_plays_and_lies_between_the_mdp_and_the_oracle_at_its_start
 def test_arbiter_arguments_reach_the_arbiter(tiny):
     """--arbiter-arg on_mismatch=keep reaches the updater, not the UAV parameter check; an
     unknown keyword is refused naming the arbiter."""
-    from coop_sa import registry
     from coop_sa.errors import PluginError
+    from coop_sa.play import registry
 
     arb = registry.build("arbiters", "uav-pomcp", {"on_mismatch": "keep", "sims": 20},
                          {"n_f": 3})

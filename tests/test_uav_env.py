@@ -8,12 +8,13 @@ import numpy as np
 import pytest
 from pettingzoo.test import api_test, seed_test
 
-from coop_sa import registry
-from coop_sa.arbiters import AlwaysArbiter
-from coop_sa.episode import run_episode
 from coop_sa.errors import ParameterError
-from games.uav import env, raw_env
-from operators.uav import PHOTO, UAVAuto, UAVHuman, fatigue_probability
+from coop_sa.play import registry
+from coop_sa.play.episode import run_episode
+from games.uav.env import env, raw_env
+from games.uav.world import PHOTO, fatigue_probability
+from operators.uav import UAVAuto, UAVHuman
+from planners.baselines import AlwaysArbiter
 
 
 def operators(params=None):

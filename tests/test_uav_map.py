@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 
 from coop_sa.cli import main
-from games.uav_map import MapError, load_map, parse_map, render_text
+from games.uav.grid import MapError, load_map, parse_map, render_text
 
 
 def test_default_map_has_four_waypoints_and_starts_at_w1():

@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from coop_sa.errors import ParameterError
-from games.uav import raw_env
-from games.uav_model import UAVParams, build_counter_mdp, build_momdp
+from games.uav.env import raw_env
+from games.uav.model import UAVParams, build_counter_mdp, build_momdp
 from operators.uav import UAVAuto, UAVHuman
 from planners.value_iteration import value_iteration
 
@@ -58,8 +58,8 @@ def _hand_composed(params: UAVParams, reachable: bool) -> set:
     (a, x, h, x', h', p, r), from the flying policies, the skills and the fatigue chain."""
     from collections import deque
 
-    from games.uav_map import MOVES
-    from operators.uav import PHOTO, ShortestPathPolicy
+    from games.uav.grid import MOVES
+    from games.uav.world import PHOTO, ShortestPathPolicy
 
     the_map, human = params.load_map(), params.human_skill()
     fly, n = ShortestPathPolicy(the_map), the_map.n_waypoints

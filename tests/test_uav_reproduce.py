@@ -26,7 +26,7 @@ def test_reproduce_uav_writes_table_and_figure(tmp_path, capsys):
     args = ["reproduce", "uav", "--nf", "2", "--runs", "12", "--workers", "1", "--out",
             str(out), "--no-progress", "--record", str(tmp_path / "logs")]
     assert main(args) == 0
-    from coop_sa.log_reader import read_logs
+    from coop_sa.recording.reader import read_logs
 
     assert len(read_logs([tmp_path / "logs"])) == 5 * 12   # every episode recorded
     printed = capsys.readouterr().out

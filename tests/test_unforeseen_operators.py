@@ -13,7 +13,7 @@ from pathlib import Path
 import pytest
 
 from coop_sa.cli import main
-from coop_sa.log_reader import read_logs
+from coop_sa.recording.reader import read_logs
 
 DOC = (Path(__file__).resolve().parents[1] / "docs" / "uav.md").read_text()
 SECTION = DOC[DOC.index("## Operators the model did not foresee"):

@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 from coop_sa.cli import main
-from coop_sa.log_reader import read_logs
+from coop_sa.recording.reader import read_logs
 from tests.display import Person, in_background
 
 pytest.importorskip("pygame")
@@ -101,7 +101,7 @@ def test_drags_fire_the_shots_they_should_and_closing_the_window_aborts(xdisplay
 
 def _bar_length(shot: np.ndarray, scene_width: int) -> int:
     """Pixels of the first belief bar in the panel (the first row holding bar colour)."""
-    from coop_sa.panel import BAR
+    from coop_sa.view.panel import BAR
 
     panel = shot[:, scene_width:]
     rows = np.flatnonzero((panel == BAR).all(axis=2).any(axis=1))
@@ -113,10 +113,10 @@ def _uav_session(display: str, arbiter_name: str, key: str, tmp_path: Path):
     """One UAV episode with a person at the keys: the person presses ``key`` at their first
     turn and then closes the window; returns (agent, state after, screenshot) per step and
     the log."""
-    from coop_sa import registry
     from coop_sa.errors import SessionAborted
-    from coop_sa.recording import EpisodeRecorder
-    from games.uav import raw_env
+    from coop_sa.play import registry
+    from coop_sa.recording.recorder import EpisodeRecorder
+    from games.uav.env import raw_env
     from operators.human import HumanKeys
     from operators.uav import UAVAuto
 
@@ -149,7 +149,7 @@ def _uav_session(display: str, arbiter_name: str, key: str, tmp_path: Path):
 
 
 def test_a_key_press_moves_the_uav(xdisplay, tmp_path):
-    from games.uav import raw_env
+    from games.uav.env import raw_env
 
     shots, k, ep = _uav_session(xdisplay, "uav-always-human", "Right", tmp_path)
     assert shots[k][1] == "r0c1|0000"              # the UAV is one cell east of W1
@@ -163,7 +163,7 @@ def test_a_key_press_moves_the_uav(xdisplay, tmp_path):
 
 
 def test_the_panel_shows_the_belief_change_after_the_persons_step(xdisplay, tmp_path):
-    from games.uav import raw_env
+    from games.uav.env import raw_env
 
     # b0 = normal. At W1 the model's human takes a photo; after any human step the belief in
     # "normal" drops (fatigue may have set in), and the panel's first bar with it.
@@ -180,7 +180,7 @@ def test_the_panel_shows_the_belief_change_after_the_persons_step(xdisplay, tmp_
 
 def test_a_screenshot_of_the_window_shows_the_level(xdisplay):
     from games.angry_birds.env import raw_env
-    from games.angry_birds.levels import GROUND_Y
+    from games.angry_birds.pieces import GROUND_Y
     from games.angry_birds.render import GROUND, PIG, SLING, View
 
     env = raw_env(level=LEVEL, render_mode="human")
@@ -218,7 +218,7 @@ def test_render_test_passes_in_every_mode(xdisplay, game):
 
     checks = {"rgb_array": image, "ansi": text}
     if game == "uav":
-        from games.uav import env as make
+        from games.uav.env import env as make
 
         render_test(lambda render_mode: make(render_mode=render_mode, fps=60), checks)
         assert seen["rgb_array"] > 0 and seen["ansi"] > 0
@@ -241,12 +241,12 @@ def test_no_display_is_one_line_saying_how(monkeypatch, capsys):
 
 
 def test_a_person_operator_without_the_window_is_a_clear_error():
-    from coop_sa.arbiters import AlternateArbiter
-    from coop_sa.episode import run_episode
     from coop_sa.errors import ParameterError
-    from games.uav import raw_env
+    from coop_sa.play.episode import run_episode
+    from games.uav.env import raw_env
     from operators.human import HumanKeys
     from operators.uav import UAVAuto
+    from planners.baselines import AlternateArbiter
 
     with pytest.raises(ParameterError, match="needs the game's window"):
         run_episode(raw_env(), AlternateArbiter(), {"human_0": HumanKeys(), "auto_0": UAVAuto()},

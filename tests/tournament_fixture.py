@@ -15,7 +15,7 @@ import numpy as np
 from gymnasium import spaces
 from pettingzoo import AECEnv
 
-from coop_sa.agents import Arbiter, OperatorPolicy
+from coop_sa.play.agents import Arbiter, OperatorPolicy
 
 SLOPPY_PENALTY = 0.2
 

@@ -1,10 +1,12 @@
-"""``coop-sa analyze``: what knowing the operator is worth in a model (planners.analysis)."""
+"""``coop-sa analyze``: what knowing the operator is worth in a model (the ``analysis``
+planner of the registry)."""
 
 from __future__ import annotations
 
 import json
 
-from coop_sa.models import add_model_arguments, load_model
+from coop_sa.play import registry
+from coop_sa.play.models import add_model_arguments, load_model
 
 
 def register(sub) -> None:
@@ -23,8 +25,7 @@ def register(sub) -> None:
 
 
 def run(args) -> int:
-    from planners.analysis import analyze, format_analysis
-
-    result = analyze(load_model(args.model, args.k, args.param), horizon=args.horizon)
-    print(json.dumps(result.to_json()) if args.json else format_analysis(result))
+    analysis = registry.resolve("planners", "analysis")
+    result = analysis.analyze(load_model(args.model, args.k, args.param), horizon=args.horizon)
+    print(json.dumps(result.to_json()) if args.json else analysis.format_analysis(result))
     return 0

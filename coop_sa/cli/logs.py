@@ -6,9 +6,9 @@ from __future__ import annotations
 import sys
 from collections import Counter
 
-from coop_sa.log_reader import log_files, read_log
-from coop_sa.log_recovery import recover, salvage
-from coop_sa.recording import LogError
+from coop_sa.recording.format import LogError
+from coop_sa.recording.reader import log_files, read_log
+from coop_sa.recording.recovery import recover, salvage
 
 
 def register(sub) -> None:

@@ -16,13 +16,13 @@ from typing import Any
 
 import numpy as np
 
-from coop_sa import registry
 from coop_sa.cli.record_options import add_record_arguments, recorder_from_args
-from coop_sa.episode import identity_options, mismatch_summary
 from coop_sa.errors import ParameterError, SessionAborted
 from coop_sa.limits import seed_argument
-from coop_sa.provenance import built_from
-from coop_sa.recording import run_recorded
+from coop_sa.play import registry
+from coop_sa.play.episode import identity_options, mismatch_summary
+from coop_sa.play.provenance import built_from
+from coop_sa.recording.recorder import run_recorded
 
 ALIASES = {"known": "known_0", "unknown": "unknown_0"}
 
@@ -96,7 +96,7 @@ def _view_kwargs(args, game_kwargs: dict, choices: dict[str, list[str]]) -> dict
     person = any(getattr(registry.resolve("operators", n), "needs_window", False)
                  for names in choices.values() for n in names)
     if person or view.get("render_mode") == "human":
-        from coop_sa.window import require_display
+        from coop_sa.view.window import require_display
 
         require_display()
         view["render_mode"] = "human"
@@ -104,7 +104,7 @@ def _view_kwargs(args, game_kwargs: dict, choices: dict[str, list[str]]) -> dict
         view["render_mode"] = "rgb_array"
     fps = args.fps or view.get("fps")
     if args.render:
-        from coop_sa.film import check_output
+        from coop_sa.view.film import check_output
 
         check_output(args.render, fps or 15)
     if fps or args.render:
@@ -261,7 +261,7 @@ def run(args) -> int:
 
 def _filming(arbiter):
     """A film and the ``on_step`` hook that adds every step of an episode to it."""
-    from coop_sa.film import Film
+    from coop_sa.view.film import Film
 
     film = Film()
     seen: dict[str, Any] = {"belief": None}

@@ -2,7 +2,8 @@
 
 from __future__ import annotations
 
-from coop_sa.models import add_model_arguments, load_model
+from coop_sa.play import registry
+from coop_sa.play.models import add_model_arguments, load_model
 
 
 def register(sub) -> None:
@@ -18,11 +19,10 @@ def register(sub) -> None:
 
 
 def run(args) -> int:
-    from planners.exact import format_policy, solve_exact
-
+    exact = registry.resolve("planners", "exact")
     model = load_model(args.model, args.k, args.param).to_momdp()
-    sol = solve_exact(model, horizon=args.horizon)
+    sol = exact.solve_exact(model, horizon=args.horizon)
     print(f"{model.name}: optimal value {sol.value:.6g}")
-    for line in format_policy(model, sol.policy(args.max_depth)):
+    for line in exact.format_policy(model, sol.policy(args.max_depth)):
         print(line)
     return 0

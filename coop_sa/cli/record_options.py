@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import argparse
 
-from coop_sa.recording import DEFAULT_DIR, PER, EpisodeRecorder
+from coop_sa.recording.recorder import DEFAULT_DIR, PER, EpisodeRecorder
 
 
 def add_record_arguments(parser: argparse.ArgumentParser) -> None:

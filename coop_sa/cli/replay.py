@@ -10,18 +10,24 @@ from collections import Counter, defaultdict
 from pathlib import Path
 
 from coop_sa.errors import CoopSAError, ParameterError
-from coop_sa.estimation import (
+from coop_sa.estimation.counts import (
     DEFAULT_LEVEL,
     DEFAULT_PRIOR,
     INTERVAL_METHOD,
     SUPPORTS,
     count_transitions,
-    estimate,
     pooled_rate,
 )
-from coop_sa.latent import DEFAULT_BOOTSTRAP, DEFAULT_RESTARTS
-from coop_sa.log_reader import EpisodeLog, drop_duplicates, log_files, read_logs, replay_episode
-from coop_sa.recording import operator_of
+from coop_sa.estimation.estimate import estimate
+from coop_sa.estimation.latent import DEFAULT_BOOTSTRAP, DEFAULT_RESTARTS
+from coop_sa.play.agents import operator_of
+from coop_sa.recording.reader import (
+    EpisodeLog,
+    drop_duplicates,
+    log_files,
+    read_logs,
+    replay_episode,
+)
 
 
 def register(sub) -> None:
@@ -157,9 +163,9 @@ def _print_summary(s: dict) -> None:
 
 def _render(args, episodes: list[EpisodeLog]) -> None:
     """Film episode ``--episode`` through the exact replay, with the recorded beliefs."""
-    from coop_sa import registry
-    from coop_sa.film import Film, check_output
-    from coop_sa.panel import belief_at
+    from coop_sa.play import registry
+    from coop_sa.view.film import Film, check_output
+    from coop_sa.view.panel import belief_at
 
     check_output(args.render, args.fps)
     if not 0 <= args.episode < len(episodes):
@@ -187,7 +193,7 @@ def _render(args, episodes: list[EpisodeLog]) -> None:
 
 
 def _verify(episodes: list[EpisodeLog]) -> int:
-    from coop_sa import registry
+    from coop_sa.play import registry
     bad = 0
     envs: dict = {}
     for ep in episodes:
@@ -297,7 +303,7 @@ def parse_rates(items: list[str]) -> dict[str, list[tuple[str, str]]]:
 def _write_estimate(args, episodes: list[EpisodeLog], dropped: dict[str, int]) -> None:
     from tqdm import tqdm
 
-    from coop_sa.spec import dumps_spec, load_spec
+    from coop_sa.formalism.spec import dumps_spec, load_spec
     latent = parse_latent(args.latent)
     rates = parse_rates(args.rate)
     counts = count_transitions(episodes, include_incomplete=args.include_incomplete)

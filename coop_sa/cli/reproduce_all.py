@@ -15,7 +15,8 @@ import time
 from pathlib import Path
 
 from coop_sa.errors import ParameterError
-from coop_sa.recording import DEFAULT_DIR
+from coop_sa.play import registry
+from coop_sa.recording.recorder import DEFAULT_DIR
 
 DEFAULT_OUT = Path("results") / "report"
 
@@ -46,32 +47,19 @@ def add_parser(exp, name: str) -> None:
 
 
 def _simple_section() -> tuple[str, dict]:
-    from games.simple_tasks import build
-    from planners.exact import format_policy, solve_exact
-    from planners.pomcp import POMCP
-
+    result = registry.resolve("experiments", "simple").run()
     lines = ["## Simple k-task example (paper section 4.6, Figure 4)", "",
              "| k | exact value | Q(human) | Q(robot) | first action | POMCP first action "
              "| POMCP Q(human) | POMCP Q(robot) |", "|---|---|---|---|---|---|---|---|"]
-    sims = 300_000   # about a second per model; enough to pick the exact first action
-    data = {}
-    for k in (2, 3, 4):
-        model = build(k=k).to_momdp()
-        sol = solve_exact(model)
-        planner = POMCP(model, sims=sims, seed=0)
-        a = planner.search()
-        q = planner.root_stats()["q"]
-        data[k] = {"value": sol.value, "q": list(map(float, sol.q)),
-                   "first_action": model.action_labels[sol.first_action],
-                   "pomcp_first_action": model.action_labels[a], "pomcp_q": list(map(float, q))}
-        lines.append(f"| {k} | {sol.value:.4f} | {sol.q[0]:.4f} | {sol.q[1]:.4f} | "
-                     f"{model.action_labels[sol.first_action]} | {model.action_labels[a]} | "
-                     f"{q[0]:.4f} | {q[1]:.4f} |")
-    model = build(k=2).to_momdp()
-    tree = format_policy(model, solve_exact(model).policy())
-    lines += ["", f"POMCP: {sims} simulations, seed 0. The optimal policy for k = 2 "
-              "(`coop-sa policy simple --k 2`):", "", "```", *tree, "```", ""]
-    return "\n".join(lines), data
+    for k, r in result["rows"].items():
+        q, pq = r["q"], r["pomcp_q"]
+        lines.append(f"| {k} | {r['value']:.4f} | {q[0]:.4f} | {q[1]:.4f} | "
+                     f"{r['first_action']} | {r['pomcp_first_action']} | "
+                     f"{pq[0]:.4f} | {pq[1]:.4f} |")
+    lines += ["", f"POMCP: {result['sims']} simulations, seed {result['seed']}. The optimal "
+              "policy for k = 2 (`coop-sa policy simple --k 2`):", "", "```",
+              *result["policy_k2"], "```", ""]
+    return "\n".join(lines), result["rows"]
 
 
 def _run_sub(argv: list[str]) -> tuple[int, str]:

@@ -9,7 +9,8 @@ from __future__ import annotations
 from pathlib import Path
 
 from coop_sa.errors import ParameterError
-from coop_sa.recording import DEFAULT_DIR as DEFAULT_LOG_DIR
+from coop_sa.play import registry
+from coop_sa.recording.recorder import DEFAULT_DIR as DEFAULT_LOG_DIR
 
 DEFAULT_OUT = Path("results") / "reproduce"
 
@@ -21,8 +22,9 @@ def add_parser(exp, name: str) -> None:
                                    "the logs, builds the SA-MOMDP and the merged SA-MDP, plays "
                                    "GAMES games per unknown identity under MOMDP-POMCP, MDP-VI, "
                                    "exact MOMDP, oracle and each player alone (config "
-                                   "games/configs/angry_birds_figures.toml) and writes the "
-                                   "Figure 7-8 table, CSV/JSON and figure7.png, figure8.png.")
+                                   "games/angry_birds/configs/angry_birds_figures.toml) and "
+                                   "writes the Figure 7-8 table, CSV/JSON and figure7.png, "
+                                   "figure8.png.")
     p.add_argument("--games", type=int, default=None,
                    help="games per player alone and per identity and arbiter (default 150; "
                         "--quick: 20)")
@@ -49,31 +51,26 @@ def add_parser(exp, name: str) -> None:
 
 
 def run(args) -> int:
-    from games.angry_birds.experiment import (
-        DEFAULT_GAMES,
-        DEFAULT_LEVEL_SET,
-        PAPER,
-        QUICK_GAMES,
-        format_report,
-        run_experiment,
-    )
-
+    experiment = registry.resolve("experiments", "angry-birds")
     if args.workers is not None and args.workers < 1:
         raise ParameterError(f"--workers must be >= 1, got {args.workers}")
-    games = args.games if args.games is not None else (QUICK_GAMES if args.quick
-                                                        else DEFAULT_GAMES)
+    games = args.games if args.games is not None else (
+        experiment.QUICK_GAMES if args.quick else experiment.DEFAULT_GAMES)
     if games < 2:
         raise ParameterError(f"--games must be >= 2 (a CI needs two games), got {games}")
-    name = "angry-birds" + ("" if args.level_set == DEFAULT_LEVEL_SET else f"-{args.level_set}")
+    default_set = args.level_set == experiment.DEFAULT_LEVEL_SET
+    name = "angry-birds" + ("" if default_set else f"-{args.level_set}")
     out = args.out or DEFAULT_OUT / (name + ("-quick" if args.quick else ""))
-    summary = run_experiment(out, games=games, workers=args.workers,
-                             record=None if args.no_record else args.record,
-                             progress=not args.no_progress, level_set=args.level_set)
+    summary = experiment.run_experiment(out, games=games, workers=args.workers,
+                                        record=None if args.no_record else args.record,
+                                        progress=not args.no_progress,
+                                        level_set=args.level_set)
     print(f"level set: {summary['level_set']} ({games} games per cell)")
-    print(format_report(summary["rows"], summary["comparisons"]))
+    print(experiment.format_report(summary["rows"], summary["comparisons"]))
     print("\nwhat the estimated model predicts (50/50 prior):")
     print(summary["analysis"])
-    print("paper (for comparison only): " + ", ".join(f"{k} {v}" for k, v in PAPER.items()))
+    print("paper (for comparison only): "
+          + ", ".join(f"{k} {v}" for k, v in experiment.PAPER.items()))
     sec = summary["seconds"]
     print(f"wall {sec['total']:.1f} s (solo games {sec['solo']:.1f} s, model "
           f"{sec['model']:.1f} s, evaluation {sec['evaluation']:.1f} s)")

@@ -8,7 +8,8 @@ import time
 import numpy as np
 
 from coop_sa.limits import MAX_HORIZON, check_integer, seed_argument
-from coop_sa.models import add_model_arguments, load_model
+from coop_sa.play import registry
+from coop_sa.play.models import add_model_arguments, load_model
 
 
 def register(sub) -> None:
@@ -53,17 +54,14 @@ def run(args) -> int:
     model = system.to_momdp()
     start = time.perf_counter()
     if args.planner == "exact":
-        from planners.exact import solve_exact
-
-        sol = solve_exact(model, horizon=args.horizon)
+        sol = registry.resolve("planners", "exact").solve_exact(model, horizon=args.horizon)
         out = {"planner": "exact", "model": model.name, "value": sol.value,
                "first_action": model.action_labels[sol.first_action], "q": _q_dict(model, sol.q),
                "belief_nodes": sol.n_nodes}
     elif args.planner == "vi":
         out = _solve_vi(system, model, args)
     else:
-        from planners.pomcp import POMCP
-
+        POMCP = registry.resolve("planners", "pomcp").POMCP
         sims = args.sims if (args.sims is not None or args.seconds is not None) else 10_000
         planner = POMCP(model, sims=sims, seconds=args.seconds, seed=args.seed, c=args.c,
                         depth=args.depth, preset=args.preset)
@@ -89,22 +87,20 @@ def run(args) -> int:
 
 
 def _solve_vi(system, model, args) -> dict:
-    from planners.value_iteration import evaluate_markov_policy, value_iteration, vi_scores
-
+    vi = registry.resolve("planners", "vi")
     if args.mdp == "merged":
         mdp = system.merged().to_mdp()
-        res = value_iteration(mdp, horizon=args.horizon)
-        q = vi_scores(res, mdp.x0, 0)
+        res = vi.value_iteration(mdp, horizon=args.horizon)
+        q = vi.vi_scores(res, mdp.x0, 0)
         out = {"planner": "vi", "mdp": "merged", "model": mdp.name, "value": float(q.max()),
                "first_action": mdp.action_labels[int(np.argmax(q))], "q": _q_dict(mdp, q),
                "iterations": res.iterations}
         if mdp.n_obs == model.n_obs:  # same observable states: score the policy in the MOMDP
-            out["value_in_momdp"] = evaluate_markov_policy(model, res, horizon=args.horizon)
+            out["value_in_momdp"] = vi.evaluate_markov_policy(model, res, horizon=args.horizon)
         return out
     # observed: Def 7, every profile visible; the value at b0 is the oracle's expectation
-    from planners.analysis import oracle_values
-
-    per_profile = oracle_values(model, horizon=args.horizon)
+    analysis = registry.resolve("planners", "analysis")
+    per_profile = analysis.oracle_values(model, horizon=args.horizon)
     for d in per_profile.values():
         d["q"] = _q_dict(model, d["q"])
     total = sum(d["prior"] * d["value"] for d in per_profile.values())

@@ -2,8 +2,8 @@
 
 from __future__ import annotations
 
-from coop_sa.models import add_model_arguments, load_model
-from coop_sa.spec import dumps_spec
+from coop_sa.formalism.spec import dumps_spec
+from coop_sa.play.models import add_model_arguments, load_model
 
 
 def register(sub) -> None:

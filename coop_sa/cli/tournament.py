@@ -69,7 +69,7 @@ def _plot_axis(config) -> str | None:
 
 
 def run(args) -> int:
-    from coop_sa.episode import mismatch_summary
+    from coop_sa.play.episode import mismatch_summary
     from coop_sa.tournament import (
         format_table,
         load_config,

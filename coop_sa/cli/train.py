@@ -7,6 +7,7 @@ import sys
 
 from coop_sa.errors import ParameterError
 from coop_sa.limits import seed_argument
+from coop_sa.play import registry
 
 
 def register(sub) -> None:
@@ -40,16 +41,17 @@ def register(sub) -> None:
 
 
 def run(args) -> int:
-    if args.game != "angry-birds":
-        raise ParameterError(f"no trainer for game {args.game!r}; trainable: angry-birds")
-    from operators.angry_birds_learned import WEIGHTS, train
+    if args.game not in registry.names("trainers"):
+        raise ParameterError(f"no trainer for game {args.game!r}; trainable: "
+                             f"{', '.join(registry.names('trainers'))}")
+    trainer = registry.resolve("trainers", args.game)
 
     def progress(done: int, total: int) -> None:
         if sys.stderr.isatty():
             print(f"\rcollecting: level {done}/{total}", end="", file=sys.stderr, flush=True)
 
-    out = args.out or WEIGHTS
-    meta = train(levels=args.levels, seed=args.seed, per_state=args.per_state,
+    out = args.out or trainer.WEIGHTS
+    meta = trainer.train(levels=args.levels, seed=args.seed, per_state=args.per_state,
                  epochs=args.epochs, hidden=args.hidden, lr=args.lr, out=out,
                  progress=progress, data=args.data, style=args.level_set)
     if sys.stderr.isatty():

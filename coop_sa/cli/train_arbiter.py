@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 
 from coop_sa.cli.play import _pairs, _value
+from coop_sa.play import registry
 
 
 def register(sub) -> None:
@@ -43,16 +44,15 @@ def register(sub) -> None:
 
 
 def run(args) -> int:
-    from planners.train_arbiter import TrainConfig, train
-
+    trainer = registry.resolve("planners", "train-arbiter")
     operators = {agent: [n.strip() for n in names.split(",") if n.strip()]
                  for agent, names in _pairs(args.op, "--op")}
-    config = TrainConfig(
+    config = trainer.TrainConfig(
         game=args.game, out=args.out, algo=args.algo, steps=args.steps, seed=args.seed,
         game_args={k: _value(v) for k, v in _pairs(args.game_arg, "--game-arg")},
         operators=operators, references=args.reference, reward_scale=args.reward_scale,
         eval_episodes=args.eval_episodes)
-    summary = train(config, progress=not args.no_progress)
+    summary = trainer.train(config, progress=not args.no_progress)
     if args.json:
         print(json.dumps(summary))
         return 0

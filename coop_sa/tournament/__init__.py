@@ -3,7 +3,7 @@
 ``load_config`` reads a TOML config, ``run_tournament`` plays it (in parallel, resumable,
 with common random numbers), ``summarize`` turns records into mean +- 95% CI rows with paired
 differences to the baseline, ``write_tables`` and ``plot_sweep`` write CSV/JSON and a PNG.
-The runner imports no game: everything is found through ``coop_sa.registry``.
+The runner imports no game: everything is found through ``coop_sa.play.registry``.
 
 Names are imported lazily, so that a worker process does not pay for scipy and matplotlib.
 """
@@ -17,7 +17,7 @@ _WHERE = {
     "PlayerSpec": "config", "TournamentConfig": "config", "cell_key": "config",
     "load_config": "config",
     "BACKENDS": "runner", "run_tournament": "runner", "select": "runner",
-    "format_table": "stats", "mean_ci": "stats", "summarize": "stats", "timing": "stats",
+    "format_table": "stats", "summarize": "stats", "timing": "stats",
     "write_tables": "stats", "write_timing": "stats",
     "plot_sweep": "plots",
     "EpisodeStore": "store",

@@ -2,7 +2,7 @@
 
 A config is a TOML file (format in docs/tournament.md) or the same structure as a dict. It
 is validated whole before anything runs, and every game, operator and arbiter name is
-resolved through ``coop_sa.registry``, so a typo fails at once with a line that names it.
+resolved through ``coop_sa.play.registry``, so a typo fails at once with a line that names it.
 """
 
 from __future__ import annotations
@@ -16,10 +16,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from coop_sa import registry
 from coop_sa.errors import SpecError
+from coop_sa.formalism.spec import check_keys, expect_table
 from coop_sa.limits import MAX_SPEC_BYTES, read_user_text
-from coop_sa.spec import check_keys, expect_table
+from coop_sa.play import registry
 
 _TOP_KEYS = {"name", "description", "game", "game_params", "sweep", "operators", "arbiters",
              "run"}

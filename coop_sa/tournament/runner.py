@@ -23,7 +23,7 @@ from typing import Any
 from tqdm import tqdm
 
 from coop_sa.errors import CoopSAError, ParameterError
-from coop_sa.mcap_file import free_name
+from coop_sa.recording.mcap_file import free_name
 from coop_sa.tournament.config import TournamentConfig, cell_key, load_config
 from coop_sa.tournament.files import bundle_files
 from coop_sa.tournament.store import EpisodeStore, StoreLock, record_key

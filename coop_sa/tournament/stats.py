@@ -1,8 +1,9 @@
 """Summary statistics of a tournament: mean +- 95% CI per arbiter and cell, paired differences.
 
-The CI is Student's t: half-width t_{0.975, n-1} * s / sqrt(n). Differences to the baseline
-are paired by seed (common random numbers make the pairs positively correlated, so the paired
-CI is much tighter than the two means' CIs suggest); only seeds both arbiters played count.
+The CI is Student's t (``coop_sa.stats``): half-width t_{0.975, n-1} * s / sqrt(n).
+Differences to the baseline are paired by seed (common random numbers make the pairs
+positively correlated, so the paired CI is much tighter than the two means' CIs suggest); only
+seeds both arbiters played count.
 """
 
 from __future__ import annotations
@@ -15,32 +16,12 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from scipy import stats
 
+from coop_sa.stats import mean_ci, paired_p_value
 from coop_sa.tournament.config import TournamentConfig, cell_key
 
 STAT_COLUMNS = ("arbiter", "runs", "mean", "std", "ci95", "diff_runs", "diff_mean",
                 "diff_ci95", "p_value")
-
-
-def mean_ci(values: np.ndarray) -> tuple[float, float, float]:
-    """Mean, sample standard deviation and the t 95% CI half-width (nan below 2 runs)."""
-    n = len(values)
-    if n == 0:
-        return math.nan, math.nan, math.nan
-    mean = float(np.mean(values))
-    if n < 2:
-        return mean, math.nan, math.nan
-    std = float(np.std(values, ddof=1))
-    half = float(stats.t.ppf(0.975, n - 1) * stats.sem(values)) if std > 0 else 0.0
-    return mean, std, half
-
-
-def _p_value(diffs: np.ndarray) -> float:
-    """Two-sided paired t-test p-value (nan if undefined: < 2 pairs or no spread)."""
-    if len(diffs) < 2 or float(np.std(diffs)) == 0.0:
-        return math.nan
-    return float(stats.ttest_1samp(diffs, 0.0).pvalue)
 
 
 def summarize(records: list[dict[str, Any]], config: TournamentConfig) -> list[dict[str, Any]]:
@@ -65,7 +46,7 @@ def summarize(records: list[dict[str, Any]], config: TournamentConfig) -> list[d
             d_mean, _, d_half = mean_ci(diffs)
             rows.append({**cell, "arbiter": label, "runs": len(seeds), "mean": mean, "std": std,
                          "ci95": half, "diff_runs": len(paired), "diff_mean": d_mean,
-                         "diff_ci95": d_half, "p_value": _p_value(diffs)})
+                         "diff_ci95": d_half, "p_value": paired_p_value(diffs)})
     return rows
 
 

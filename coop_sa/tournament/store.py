@@ -22,7 +22,7 @@ from typing import Any
 import numpy as np
 
 from coop_sa.errors import CoopSAError
-from coop_sa.provenance import code_identity
+from coop_sa.play.provenance import code_identity
 from coop_sa.tournament.config import TournamentConfig, cell_key
 
 FORMAT = 1

@@ -2,7 +2,7 @@
 
 A worker builds each game, operator and arbiter once per cell (a model is built, or value
 iteration solved, once per worker and cell, not per episode) and keeps them in a small LRU
-cache. Everything is found through ``coop_sa.registry``: the runner imports no game. The same
+cache. Everything is found through ``coop_sa.play.registry``: the runner imports no game. The same
 class runs in this process, in a spawned worker process, or in a Ray task.
 """
 
@@ -18,11 +18,11 @@ from typing import Any
 
 import numpy as np
 
-from coop_sa import registry
-from coop_sa.agents import Arbiter
-from coop_sa.episode import ARBITER
 from coop_sa.errors import CoopSAError, PluginError, raised_at
-from coop_sa.recording import EpisodeRecorder, run_recorded
+from coop_sa.play import registry
+from coop_sa.play.agents import Arbiter
+from coop_sa.play.episode import ARBITER
+from coop_sa.recording.recorder import EpisodeRecorder, run_recorded
 from coop_sa.tournament.config import PlayerSpec, TournamentConfig, load_config
 from coop_sa.tournament.files import FileBundle
 

@@ -25,13 +25,10 @@ from pettingzoo.utils import wrappers
 
 from coop_sa.errors import ParameterError
 from coop_sa.limits import MAX_GENERATED_LEVELS, check_integer, check_seed
-from coop_sa.window import Windowed
+from coop_sa.view.window import Windowed
 from games.angry_birds.ballistics import ANGLE_MAX, ANGLE_MIN, POWER_MAX, POWER_MIN
 from games.angry_birds.levels import (
     DEFAULT_LEVEL_SET,
-    Level,
-    LevelError,
-    Platform,
     check_level_set,
     load_level,
     shipped_level_paths,
@@ -45,6 +42,7 @@ from games.angry_birds.physics import (
     ShotResult,
     World,
 )
+from games.angry_birds.pieces import Level, LevelError, Platform
 
 ARBITER, KNOWN, UNKNOWN = "arbiter_0", "known_0", "unknown_0"
 OPERATORS = (KNOWN, UNKNOWN)
@@ -363,7 +361,7 @@ class raw_env(Windowed, AECEnv):  # noqa: N801 - PettingZoo's naming
     belief_origin = (16.0, 0.0)   # where the Foxglove scene draws the belief bars
 
     def scene_primitives(self) -> list:
-        """The scene for Foxglove (``coop_sa.foxglove``): ``render.primitives``."""
+        """The scene for Foxglove (``coop_sa.recording.foxglove``): ``render.primitives``."""
         from games.angry_birds.render import primitives
 
         return primitives(self.level, self.scene)

@@ -3,7 +3,7 @@
 (a) ``record_solo``: N games of each player alone (known as ``known_0`` under always-known;
     random and greedy as ``unknown_0`` under always-unknown), recorded to MCAP;
 (b) ``estimate_model``: the profile MCs over (birds left, pigs left) estimated from those
-    logs (``coop_sa.estimation``; known: one profile; unknown: hidden profiles random and
+    logs (``coop_sa.estimation.counts``; known: one profile; unknown: hidden profiles random and
     greedy, prior 0.5/0.5), written as a model spec (TOML) and a counts/intervals JSON;
 (c) ``build_models``: what the estimated model predicts (``planners.analysis``: exact SA-MOMDP,
     merged-MDP policy, oracle, each player alone);
@@ -33,13 +33,14 @@ from typing import Any
 import numpy as np
 from scipy import stats
 
-from coop_sa import registry
 from coop_sa.errors import ParameterError
-from coop_sa.estimation import Estimate, estimate_episodes
-from coop_sa.operator_model import OperatorModel
-from coop_sa.recording import DEFAULT_DIR
-from coop_sa.sa_system import SASystem
-from coop_sa.spec import dumps_spec
+from coop_sa.estimation.counts import Estimate
+from coop_sa.estimation.estimate import estimate_episodes
+from coop_sa.formalism.operator_model import OperatorModel
+from coop_sa.formalism.sa_system import SASystem
+from coop_sa.formalism.spec import dumps_spec
+from coop_sa.play import registry
+from coop_sa.recording.recorder import DEFAULT_DIR
 from games.angry_birds.levels import check_level_set
 from planners.analysis import format_analysis
 
@@ -47,7 +48,7 @@ BIRDS, PIGS = 5, 6
 IDENTITIES = ("random", "greedy")
 SOLO_SEED = 100_000
 DEFAULT_GAMES, QUICK_GAMES = 150, 20
-CONFIG = Path(__file__).resolve().parents[1] / "configs" / "angry_birds_figures.toml"
+CONFIG = Path(__file__).resolve().parent / "configs" / "angry_birds_figures.toml"
 PRIOR = 0.5
 MIX = "mixed"
 SA_ARBITERS = ("momdp", "mdp", "exact", "oracle")
@@ -153,7 +154,7 @@ def record_solo(out: Path, logs: Path, games: int, workers: int | None,
 def solo_episodes(logs: Path, games: int) -> list:
     """The complete solo episodes in ``logs`` (one per tournament, cell, arbiter and seed: a
     resumed or repeated run's duplicates are dropped), for seeds the config asks for."""
-    from coop_sa.log_reader import read_logs
+    from coop_sa.recording.reader import read_logs
 
     seeds = range(SOLO_SEED, SOLO_SEED + games)
     seen, out = set(), []
@@ -403,7 +404,7 @@ def plot_figures(rows: list[dict], out: Path, games: int) -> tuple[Path, Path]:
 def belief_summary(folder: Path, arbiters: tuple[str, ...] = ("momdp", "exact")) -> dict:
     """From the recorded evaluation games: the belief the MOMDP arbiters put on the unknown's
     true identity after each shot it took (how fast the hidden identity is learnt)."""
-    from coop_sa.log_reader import read_logs
+    from coop_sa.recording.reader import read_logs
 
     found: dict[str, dict[str, list[list[float]]]] = {}
     for ep in read_logs([folder]):

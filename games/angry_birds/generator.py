@@ -20,10 +20,11 @@ from collections.abc import Callable, Sequence
 import numpy as np
 
 from coop_sa.errors import ParameterError
-from games.angry_birds.levels import (
+from games.angry_birds.levels import LEVEL_SETS, check_level_set, dumps_level, parse_level
+from games.angry_birds.physics import World
+from games.angry_birds.pieces import (
     BLOCK_TYPES,
     GROUND_Y,
-    LEVEL_SETS,
     PIG_TYPES,
     PLATFORM_UNIT,
     TNT_SIZE,
@@ -33,11 +34,7 @@ from games.angry_birds.levels import (
     Pig,
     Platform,
     Tnt,
-    check_level_set,
-    dumps_level,
-    parse_level,
 )
-from games.angry_birds.physics import World
 
 X_START, X_END = 0.0, 13.0
 GAP = 0.002   # vertical clearance between stacked pieces

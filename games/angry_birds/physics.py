@@ -17,7 +17,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import pymunk
 
-from games.angry_birds.levels import (
+from games.angry_birds.pieces import (
     BLOCK_TYPE_NAMES,
     BLOCK_TYPES,
     GROUND_Y,

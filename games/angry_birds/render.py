@@ -1,5 +1,5 @@
 """Drawing the Angry Birds scene as an RGB array (Pillow), or as Foxglove primitives; the
-window is ``coop_sa.window``."""
+window is ``coop_sa.view.window``."""
 
 from __future__ import annotations
 
@@ -8,8 +8,9 @@ import math
 import numpy as np
 from PIL import Image, ImageDraw
 
-from coop_sa.foxglove import Primitive
-from games.angry_birds.levels import (
+from coop_sa.recording.foxglove import Primitive
+from games.angry_birds.physics import BIRD_RADIUS, Scene
+from games.angry_birds.pieces import (
     BLOCK_TYPE_NAMES,
     BLOCK_TYPES,
     GROUND_Y,
@@ -19,7 +20,6 @@ from games.angry_birds.levels import (
     TNT_SIZE,
     Level,
 )
-from games.angry_birds.physics import BIRD_RADIUS, Scene
 
 VIEW = (-10.0, 15.0, -4.2, 9.9)   # x0, x1, y0, y1 in world units
 COLOURS = {"ice": (150, 210, 240), "wood": (180, 120, 60), "stone": (130, 130, 130)}
@@ -113,9 +113,9 @@ def _rgba(c: tuple[int, int, int]) -> tuple[float, float, float, float]:
 
 
 def primitives(level: Level, scene: Scene) -> list[Primitive]:
-    """The scene for Foxglove (``coop_sa.foxglove``): the 2-D world on the x-z plane, bodies
-    1 deep; the ground (as wide as ``VIEW``), slingshot, platforms, blocks and TNT as boxes,
-    pigs and round blocks as spheres."""
+    """The scene for Foxglove (``coop_sa.recording.foxglove``): the 2-D world on the x-z
+    plane, bodies 1 deep; the ground (as wide as ``VIEW``), slingshot, platforms, blocks and
+    TNT as boxes, pigs and round blocks as spheres."""
     x0, x1 = VIEW[0], VIEW[1]
     out = [Primitive("cube", ((x0 + x1) / 2, 0.0, GROUND_Y - 0.25), (x1 - x0, 2.0, 0.5),
                      _rgba(GROUND))]

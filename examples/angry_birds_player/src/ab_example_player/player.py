@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from coop_sa.agents import OperatorPolicy
+from coop_sa.play.agents import OperatorPolicy
 from games.angry_birds.ballistics import aim
 
 

@@ -1,0 +1,100 @@
+"""Episodes as films: frames (scene + side panel) written to an animated GIF or an MP4.
+
+``play --render`` and ``replay --render`` both collect frames through ``Film.add_step`` (the
+game's ``step_frames()`` beside the panel) so that a watched episode looks like the live one.
+GIF needs only Pillow; MP4 uses imageio with the ffmpeg binary that the ``imageio-ffmpeg``
+wheel ships (``pip install 'coop-sa[render]'``), so no system install is needed.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from coop_sa.errors import CoopSAError, ParameterError, PluginError
+from coop_sa.play.episode import ARBITER
+from coop_sa.view.panel import PanelState, compose, draw_panel
+
+FORMATS = (".gif", ".mp4")
+
+
+def check_output(path: str | Path, fps: float) -> Path:
+    """The film's path, or a one-line error for an unknown format or frame rate."""
+    out = Path(path)
+    if out.suffix.lower() not in FORMATS:
+        raise ParameterError(f"{out}: a film must end in {' or '.join(FORMATS)}")
+    if not 0 < fps <= 100:
+        raise ParameterError(f"--fps must be in (0, 100], got {fps}")
+    return out
+
+
+class Film:
+    """Frames of one episode, all of one size."""
+
+    def __init__(self) -> None:
+        self.frames: list[np.ndarray] = []
+
+    def add(self, frame: np.ndarray) -> None:
+        self.frames.append(np.ascontiguousarray(frame, dtype=np.uint8))
+
+    def add_step(self, scenes: list[np.ndarray], state: PanelState,
+                 after: PanelState | None = None) -> None:
+        """The animation of one step (frames of one size) beside the panel ``state`` (its
+        last frame beside ``after``, the panel once the step is done, if given)."""
+        if not scenes:
+            return
+        height = scenes[0].shape[0]
+        panel = draw_panel(state, height)
+        last = panel if after is None else draw_panel(after, height)
+        for k, scene in enumerate(scenes):
+            self.add(compose(scene, last if k == len(scenes) - 1 else panel))
+
+    def add_game_step(self, env: Any, turn: str, chooser: str, before: dict | None,
+                      after: dict | None) -> None:
+        """A game's last step (``env.unwrapped.step_frames()``), the panel showing the belief
+        ``before`` it and, on the last frame, ``after`` it. Call it after the arbiter's
+        steps too (they change no scene): the first call adds the scene as it starts."""
+        base = env.unwrapped
+        state = PanelState(game=getattr(base, "title", ""), turn=turn, chooser=chooser,
+                           score=base.score(), belief=before)
+        if not self.frames:
+            self.add_step([base.scene_frame()], state)
+        if turn != ARBITER:
+            self.add_step(base.step_frames(), state, replace(state, belief=after))
+
+    def save(self, path: str | Path, fps: float) -> Path:
+        out = check_output(path, fps)
+        if not self.frames:
+            raise CoopSAError(f"{out}: no frames to write")
+        try:
+            out.parent.mkdir(parents=True, exist_ok=True)
+            if out.suffix.lower() == ".gif":
+                self._gif(out, fps)
+            else:
+                self._mp4(out, fps)
+        except OSError as exc:
+            raise CoopSAError(f"cannot write {out}: {exc.strerror or exc}") from None
+        return out
+
+    def _gif(self, out: Path, fps: float) -> None:
+        from PIL import Image
+
+        images = [Image.fromarray(f) for f in self.frames]
+        images[0].save(out, save_all=True, append_images=images[1:],
+                       duration=max(10, int(round(1000 / fps))), loop=0)
+
+    def _mp4(self, out: Path, fps: float) -> None:
+        try:
+            import imageio.v2 as imageio
+            import imageio_ffmpeg  # noqa: F401 - the ffmpeg binary imageio uses
+        except ImportError:
+            raise PluginError("MP4 needs imageio and imageio-ffmpeg: pip install "
+                              "'coop-sa[render]' (or write a .gif)") from None
+        h, w = self.frames[0].shape[:2]
+        with imageio.get_writer(out, fps=fps, codec="libx264", macro_block_size=1,
+                                ffmpeg_log_level="error") as writer:
+            for f in self.frames:
+                writer.append_data(f[: h - h % 2, : w - w % 2])
