@@ -214,7 +214,7 @@ def direct_rate(model, sims, depth, c, discount, preset="paper", seconds=1.0) ->
     planner.search()
     done, spent = 0, 0.0
     while spent < seconds:
-        planner.reset()
+        planner.restart()
         t0 = time.perf_counter()
         planner.search()
         spent += time.perf_counter() - t0
@@ -271,11 +271,11 @@ def bench(name, model, make_agent, *, sims, depth, steps, episodes, reps, discou
           min_seconds):
     """Alternating repetitions of both libraries on the same seeds; coop-sa with Silver &
     Veness's setting (preset "paper", what pomdp_py implements) for the comparison, and the
-    arbiters' default (preset "qmdp-dp") for its own speed and return. Rates are total
-    simulations over total search time, with repetitions added until each side has searched
-    for at least ``min_seconds``."""
-    POMCP(model, sims=1, depth=depth, c=c, discount=discount).search()  # load the JIT cache
-    POMCP(model, sims=1, depth=depth, c=c, discount=discount, preset="qmdp-dp").search()
+    default (preset "qmdp-dp", ``planners.pomcp.DEFAULT_PRESET``) for its own speed and
+    return. Rates are total simulations over total search time, with repetitions added until
+    each side has searched for at least ``min_seconds``."""
+    for preset in ("paper", "qmdp-dp"):  # load the JIT cache
+        POMCP(model, sims=1, depth=depth, c=c, discount=discount, preset=preset).search()
     per_rep = max(1, episodes // reps)
     ret = {"coop": [], "pp": [], "dp": []}
     spent = {k: [0, 0.0] for k in ret}

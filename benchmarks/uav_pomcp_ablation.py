@@ -21,27 +21,30 @@ from __future__ import annotations
 import argparse
 import json
 import time
+from dataclasses import asdict, replace
 
 import numpy as np
 
 from games.uav.arbiters import solved_belief_dp, solved_counter_mdp
 from games.uav.model import HUMAN, UAVParams, cached_momdp, counter_label
-from planners.pomcp import POMCP
+from planners.pomcp import POMCP, PRESETS
 
-# (label, POMCP options); c for the paper setting is the Figure 6 config's.
+# (label, POMCPConfig): each ingredient on top of Silver & Veness's search (preset "paper");
+# c for the paper setting is the Figure 6 config's.
+PAPER, QMDP_DP = PRESETS["paper"], PRESETS["qmdp-dp"]
 SETTINGS = [
-    ("paper: rollout, mean", {"sims": 300, "c": 300.0}),
-    ("+ leaf fo-value", {"sims": 300, "c": 3.0, "leaf": "fo-value"}),
-    ("+ leaf qmdp, root belief", {"sims": 300, "c": 3.0, "leaf": "qmdp",
-                                  "node_beliefs": False}),
-    ("+ leaf qmdp, node beliefs", {"sims": 300, "c": 3.0, "leaf": "qmdp"}),
-    ("+ leaf qmdp + priors", {"sims": 300, "c": 3.0, "leaf": "qmdp", "prior": "qmdp"}),
-    ("rollout + bellman", {"sims": 300, "c": 3.0, "backup": "bellman"}),
-    ("leaf qmdp + bellman", {"sims": 300, "c": 3.0, "leaf": "qmdp", "backup": "bellman"}),
-    ("qmdp-dp (leaf, priors, bellman)", {"sims": 300, "c": 3.0, "preset": "qmdp-dp"}),
-    ("qmdp-dp, 200 sims", {"sims": 200, "c": 3.0, "preset": "qmdp-dp"}),
-    ("qmdp-dp, 100 sims", {"sims": 100, "c": 3.0, "preset": "qmdp-dp"}),
-    ("qmdp-dp, 30 sims", {"sims": 30, "c": 3.0, "preset": "qmdp-dp"}),
+    ("paper: rollout, mean", replace(PAPER, sims=300, c=300.0)),
+    ("+ leaf fo-value", replace(PAPER, sims=300, c=3.0, leaf="fo-value")),
+    ("+ leaf qmdp, root belief", replace(PAPER, sims=300, c=3.0, leaf="qmdp",
+                                         node_beliefs=False)),
+    ("+ leaf qmdp, node beliefs", replace(PAPER, sims=300, c=3.0, leaf="qmdp")),
+    ("+ leaf qmdp + priors", replace(PAPER, sims=300, c=3.0, leaf="qmdp", prior="qmdp")),
+    ("rollout + bellman", replace(PAPER, sims=300, c=3.0, backup="bellman")),
+    ("leaf qmdp + bellman", replace(PAPER, sims=300, c=3.0, leaf="qmdp", backup="bellman")),
+    ("qmdp-dp (leaf, priors, bellman)", replace(QMDP_DP, sims=300, c=3.0)),
+    ("qmdp-dp, 200 sims", replace(QMDP_DP, sims=200, c=3.0)),
+    ("qmdp-dp, 100 sims", replace(QMDP_DP, sims=100, c=3.0)),
+    ("qmdp-dp, 30 sims", replace(QMDP_DP, sims=30, c=3.0)),
 ]
 
 
@@ -100,10 +103,10 @@ class _MDP:
 
 class _Search:
     def __init__(self, model, seed, opts):
-        self.p = POMCP(model, seed=seed, **opts)
+        self.p = POMCP(model, opts, seed=seed)
 
     def reset(self):
-        self.p.reset()
+        self.p.restart()
 
     def act(self, x, b, count):
         return self.p.search()
@@ -141,7 +144,7 @@ def main() -> None:
             out = np.array([fly(model, pol, dp, args.seed, i) for i in range(args.episodes)])
             ms = 1000 * (time.perf_counter() - t0) / args.episodes
             petrol, regret = out[:, 0], out[:, 1]
-            row = {"setting": label, "options": opts, "n_f": n_f, "episodes": args.episodes,
+            row = {"setting": label, "options": asdict(opts), "n_f": n_f, "episodes": args.episodes,
                    "petrol": float(petrol.mean()),
                    "vs_mdp": float((petrol - base["mdp"]).mean()),
                    "vs_mdp_ci95": ci95(petrol - base["mdp"]),

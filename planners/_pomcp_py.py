@@ -33,10 +33,13 @@ class _Node:
 
 
 class GenerativeBackend:
-    def __init__(self, owner, rollout) -> None:
-        self.o = owner
-        m = owner.model
-        self.m = m
+    """The Python path: a tree of ``_Node`` objects over any generative model; given the
+    model, the planner's config (resolved for the model: ``particles`` is None exactly when
+    the belief is exact) and the rollout; the planner hands it the generator per call."""
+
+    def __init__(self, model, config, rollout, rng: np.random.Generator) -> None:
+        self.cfg = config
+        self.m = m = model
         self.A = int(m.n_actions)
         if rollout is None:
             self.rollout = uniform_rollout(self.A)
@@ -54,27 +57,26 @@ class GenerativeBackend:
             self.is_terminal = lambda x: bool(term[x])
         else:
             self.is_terminal = lambda x: False
-        if owner.particles is None and isinstance(m, TabularMOMDP):
-            self.exact = lambda b, x, a, x2: update_belief(m, b, x, a, x2)[0]
-        elif owner.particles is None and hasattr(m, "update_belief"):
-            self.exact = m.update_belief
-        else:
+        if config.particles is not None:
             self.exact = None
-            if owner.particles is None:
-                owner.particles = 1000
+        elif isinstance(m, TabularMOMDP):
+            self.exact = lambda b, x, a, x2: update_belief(m, b, x, a, x2)[0]
+        else:
+            self.exact = m.update_belief
         if not hasattr(m, "b0") and not hasattr(m, "sample_hidden"):
             raise ParameterError("POMCP: the model needs b0 or sample_hidden(rng) for its "
                                  "root belief")
-        self.reset(None, None)
+        self.reset(None, None, rng)
 
     # belief ----------------------------------------------------------------------------
-    def _draw(self, b: np.ndarray) -> int:
-        u = self.o.rng.random()
+    @staticmethod
+    def _draw(b: np.ndarray, rng: np.random.Generator) -> int:
+        u = rng.random()
         cdf = np.cumsum(b)
         return int(min(np.searchsorted(cdf, u * cdf[-1], side="right"), len(b) - 1))
 
-    def reset(self, x, belief) -> None:
-        m, o = self.m, self.o
+    def reset(self, x, belief, rng: np.random.Generator) -> None:
+        m, n = self.m, self.cfg.particles
         self.x = m.x0 if x is None else x
         if belief is not None:
             b = np.asarray(belief, dtype=np.float64)
@@ -85,9 +87,9 @@ class GenerativeBackend:
         self.b = b
         if self.exact is None:
             if b is not None:
-                self.particles = [self._draw(b) for _ in range(o.particles)]
+                self.particles = [self._draw(b, rng) for _ in range(n)]
             else:
-                self.particles = [m.sample_hidden(o.rng) for _ in range(o.particles)]
+                self.particles = [m.sample_hidden(rng) for _ in range(n)]
         self.root = _Node(self.x, self.A)
 
     def belief(self) -> np.ndarray:
@@ -100,10 +102,10 @@ class GenerativeBackend:
         out[:] = self.particles
         return out
 
-    def _sample_root(self):
+    def _sample_root(self, rng: np.random.Generator):
         if self.exact is not None:
-            return self._draw(self.b)
-        i = int(self.o.rng.random() * len(self.particles))
+            return self._draw(self.b, rng)
+        i = int(rng.random() * len(self.particles))
         return self.particles[min(i, len(self.particles) - 1)]
 
     # search ----------------------------------------------------------------------------
@@ -113,8 +115,8 @@ class GenerativeBackend:
     def tree_size(self) -> int:
         return _count(self.root)
 
-    def _ucb(self, v: _Node) -> int:
-        rng, c = self.o.rng, self.o.c
+    def _ucb(self, v: _Node, rng: np.random.Generator) -> int:
+        c = self.cfg.c
         log_n = math.log(v.n) if v.n > 0 else 0.0
         best, choice, ties = -math.inf, 0, 0
         for a in range(self.A):
@@ -128,8 +130,8 @@ class GenerativeBackend:
                     choice = a
         return choice
 
-    def _rollout(self, x, h, steps: int) -> float:
-        m, rng, gamma = self.m, self.o.rng, self.o.discount
+    def _rollout(self, x, h, steps: int, rng: np.random.Generator) -> float:
+        m, gamma = self.m, self.cfg.discount
         total, disc = 0.0, 1.0
         for _ in range(steps):
             a = int(self.rollout(x, rng))
@@ -140,17 +142,19 @@ class GenerativeBackend:
                 break
         return total
 
-    def run(self, n: int, depth: int) -> int:
-        m, rng, gamma = self.m, self.o.rng, self.o.discount
+    def run(self, n: int, depth: int, t: int, rng: np.random.Generator) -> int:
+        """n simulations of at most ``depth`` steps (``t``, the steps taken, is for the
+        compiled path's time-indexed tables); returns n."""
+        m, gamma = self.m, self.cfg.discount
         use_p = self.exact is None
         for _ in range(n):
-            h = self._sample_root()
+            h = self._sample_root(rng)
             x, v = self.root.x, self.root
             path: list[tuple[_Node, int, float]] = []
             leaf = 0.0
             d = 0
             while d < depth:
-                a = self._ucb(v)
+                a = self._ucb(v, rng)
                 x2, h2, r = m.step(x, h, a, rng)
                 path.append((v, a, float(r)))
                 d += 1
@@ -166,7 +170,7 @@ class GenerativeBackend:
                 if use_p and d == 1:
                     child.particles.append(h2)
                 if expanded:
-                    leaf = self._rollout(x2, h2, depth - d)
+                    leaf = self._rollout(x2, h2, depth - d, rng)
                     break
                 v, x, h = child, x2, h2
             g = leaf
@@ -181,14 +185,15 @@ class GenerativeBackend:
         return list(self.root.qv), list(self.root.qn)
 
     # real step -------------------------------------------------------------------------
-    def update(self, a: int, x2, belief=None) -> None:
+    def update(self, a: int, x2, belief, rng: np.random.Generator) -> None:
         kids = self.root.children[a]
-        child = kids.get(x2) if (kids is not None and self.o.reuse) else None
+        child = kids.get(x2) if (kids is not None and self.cfg.reuse) else None
         if self.exact is not None:
             b = self.exact(self.b, self.x, a, x2) if belief is None else belief
             self.b = np.asarray(b, dtype=np.float64)
         else:
-            self.particles = self._particle_update(a, x2, child.particles if child else [])
+            self.particles = self._particle_update(a, x2, child.particles if child else [],
+                                                   rng)
         self.x = x2
         if child is None:
             self.root = _Node(x2, self.A)
@@ -196,14 +201,13 @@ class GenerativeBackend:
             self.root = child
             self.root.particles = []  # now the root belief; only depth-1 nodes keep particles
 
-    def _particle_update(self, a: int, x2, kept: list) -> list:
+    def _particle_update(self, a: int, x2, kept: list, rng: np.random.Generator) -> list:
         """Kept search particles, rejection-sampling top-up, then reinvigoration: the model's
         ``reinvigorate(x, h, rng)`` local transformation of resampled particles if it has one
         (Silver & Veness, section 4), else plain resampling."""
         from planners._pomcp_tabular import ParticleDeprivation
 
-        o, m, rng = self.o, self.m, self.o.rng
-        want = o.particles
+        m, want = self.m, self.cfg.particles
         out = list(kept)
         if len(out) >= want:
             idx = rng.permutation(len(out))[:want]

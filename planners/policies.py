@@ -27,7 +27,7 @@ from coop_sa.formalism.momdp import TabularMOMDP
 from coop_sa.formalism.sa_system import SASystem
 from planners.exact import ExactSolution, solve_exact
 from planners.model_sources import composed, solved
-from planners.pomcp import POMCP, ParticleDeprivation
+from planners.pomcp import POMCP, ParticleDeprivation, POMCPConfig, configure
 from planners.value_iteration import fully_observable_values, value_iteration, vi_scores
 
 
@@ -121,34 +121,32 @@ class POMCPPolicy(Policy):
     """MOMDP-POMCP: a search from (x, belief) at every decision; after each real step the
     (action, x') subtree becomes the root with the updater's belief (POMCP does no Bayes
     update of its own at the root); where there is no such subtree (a model mismatch) the
-    search starts afresh at x'. ``options`` go to
-    ``planners.pomcp.POMCP`` as they are (sims, seconds, c, c_scale, depth, rollout,
-    particles, reuse, leaf, prior, prior_count, backup, preset, ...). Without any of
-    ``preset``, ``leaf``, ``prior``, ``backup`` the search is ``DEFAULT_PRESET`` (the best
-    setting measured, docs/pomcp.md); ``preset="paper"`` is Silver & Veness's POMCP."""
+    search starts afresh at x'. The options make the planner's config as ``POMCP`` makes it
+    (``planners.pomcp.configure``): ``config``, else the preset named ``preset`` (default
+    ``planners.pomcp.DEFAULT_PRESET``, the best setting measured, docs/pomcp.md), with the
+    other options (sims, seconds, c, c_scale, depth, particles, reuse, leaf, prior, ...)
+    replacing its fields; ``preset="paper"`` is Silver & Veness's POMCP. ``rollout`` goes to
+    ``POMCP`` as it is."""
 
     name = "pomcp"
-    DEFAULT_PRESET = "qmdp-dp"
 
-    def __init__(self, **options: Any):
-        if not any(k in options for k in ("preset", "leaf", "prior", "backup")):
-            options["preset"] = self.DEFAULT_PRESET
-        self.options = options
+    def __init__(self, config: POMCPConfig | None = None, *, rollout: Any = None,
+                 preset: str | None = None, **options: Any):
+        self.config = configure(preset, config, **options)
+        self.rollout = rollout
 
     def prepare(self, model, system):
         super().prepare(model, system)
-        self.planner = POMCP(model, seed=0, **self.options)
+        self.planner = POMCP(model, self.config, rollout=self.rollout, seed=0)
 
     def reset(self, x, belief, rng):
-        self.planner.rng = rng
-        self.planner.reset(x, belief)
+        self.planner.restart(x, belief, rng=rng)
         self.t = 0
 
     def act(self, x, belief, t):
         p = self.planner
         if x != p.x:            # the game is elsewhere than the tree: start a tree there
-            p.reset(x, belief)
-            p.t = t
+            p.restart(x, belief, t)
         a = p.search()
         return a, np.array(p.root_stats()["q"])
 
@@ -156,9 +154,7 @@ class POMCPPolicy(Policy):
         self.t += 1
         if self.model.terminal[x2]:
             return
-        p = self.planner
         try:
-            p.update(a, x2, belief=belief)
+            self.planner.update(a, x2, belief=belief)
         except ParticleDeprivation:    # particle mode: no particle explains x'
-            p.reset(x2, belief)
-        p.t = self.t
+            self.planner.restart(x2, belief, self.t)

@@ -31,8 +31,8 @@ def k3():
 
 def child_of(p: POMCP, a: int, x2: int) -> int:
     be = p._backend
-    return int(pomcp_module.K.find_child(0, a, x2, be.A, be.t["v_x"], be.t["v_sib"],
-                                         be.t["q_head"]))
+    return int(pomcp_module.K.find_child(0, a, x2, be.A, be.tree.v_x, be.tree.v_sib,
+                                         be.tree.q_head))
 
 
 def test_node_beliefs_are_the_exact_posteriors(k3):
@@ -45,7 +45,7 @@ def test_node_beliefs_are_the_exact_posteriors(k3):
             v = child_of(p, a, x2)
             assert v != -1
             post, _ = update_belief(k3, k3.b0, k3.x0, a, x2)
-            assert np.allclose(be.t["v_b"][v * be.H:(v + 1) * be.H], post, atol=1e-12)
+            assert np.allclose(be.tree.v_b[v * be.H:(v + 1) * be.H], post, atol=1e-12)
 
 
 @pytest.mark.parametrize("seed", [3, 7, 11])
@@ -56,7 +56,8 @@ def test_bellman_backups_reach_the_exact_q_values(seed):
     seen once keeps its one rollout sample as its value: close, not exact.)"""
     model = random_system(np.random.default_rng(seed)).to_momdp()
     exact = solve_exact(model)
-    p = POMCP(model, sims=60_000, seed=seed, leaf="qmdp", backup="bellman", c=200.0)
+    p = POMCP(model, sims=60_000, seed=seed, preset="paper", leaf="qmdp", backup="bellman",
+              c=200.0)
     p.search()
     q = np.array(p.root_stats()["q"])
     assert np.allclose(q, exact.q, atol=1e-9), (q, exact.q)
@@ -80,25 +81,26 @@ def test_fully_observable_values_match_value_iteration(k3):
 
 def test_qmdp_priors_set_new_nodes_q_values(k3):
     """Right after a node is expanded its actions hold the QMDP Q values at its belief."""
-    p = POMCP(k3, sims=2, seed=0, leaf="qmdp", prior="qmdp", prior_count=3, c=10.0)
+    p = POMCP(k3, sims=2, seed=0, preset="paper", leaf="qmdp", prior="qmdp", prior_count=3,
+              c=10.0)
     p.search()
     be = p._backend
     fo = fully_observable_values(k3)
     for v in range(1, be.tree_size()):
-        x = int(be.t["v_x"][v])
-        b = be.t["v_b"][v * be.H:(v + 1) * be.H]
-        untouched = be.t["q_n"][v * be.A:(v + 1) * be.A] == 3
-        q = be.t["q_v"][v * be.A:(v + 1) * be.A]
+        x = int(be.tree.v_x[v])
+        b = be.tree.v_b[v * be.H:(v + 1) * be.H]
+        untouched = be.tree.q_n[v * be.A:(v + 1) * be.A] == 3
+        q = be.tree.q_v[v * be.A:(v + 1) * be.A]
         assert np.allclose(q[untouched], fo.qmdp_q(x, b, t=1)[untouched])
 
 
 def one_simulation(model, **kw):
     """A search of one simulation: (action tried, the child's x, its belief, Q(root, a))."""
-    p = POMCP(model, sims=1, seed=0, c=10.0, **kw)
+    p = POMCP(model, sims=1, seed=0, c=10.0, preset="paper", **kw)
     p.search()
     be = p._backend
     a = int(np.flatnonzero(np.array(p.root_stats()["visits"]) == 1)[0])
-    x2 = int(be.t["v_x"][1])
+    x2 = int(be.tree.v_x[1])
     s = model.entries(a, model.x0, 0)
     r = float(model.reward[s][model.next_x[s] == x2][0])
     return a, x2, r, p.root_stats()["q"][a]
@@ -125,8 +127,8 @@ def test_reuse_keeps_values_and_beliefs_of_the_subtree(k3):
     x2 = k3.obs_index("f1")
     v = child_of(p, a, x2)
     be = p._backend
-    q_before = be.t["q_v"][v * be.A:(v + 1) * be.A].copy()
-    b_before = be.t["v_b"][v * be.H:(v + 1) * be.H].copy()
+    q_before = be.tree.q_v[v * be.A:(v + 1) * be.A].copy()
+    b_before = be.tree.v_b[v * be.H:(v + 1) * be.H].copy()
     p.update(a, x2)
     assert np.allclose(p.root_stats()["q"], q_before)
     assert np.allclose(p.belief, b_before)

@@ -59,7 +59,7 @@ def test_root_q_converges_to_exact(case):
     for n in budgets:
         qs = []
         for seed in range(4):
-            p = POMCP(model, sims=n, seed=seed)
+            p = POMCP(model, sims=n, seed=seed, preset="paper")
             p.search()
             stats = p.root_stats()
             q, visits = np.array(stats["q"]), np.array(stats["visits"])
@@ -84,16 +84,16 @@ def test_first_action_is_optimal_in_95_percent_of_200_runs(case):
     gap = abs(sol.q[0] - sol.q[1])
     if gap < 0.1:
         pytest.skip(f"exact Q gap {gap:.3f} < 0.1: the criterion does not apply")
-    hits = sum(POMCP(model, sims=FIRST_ACTION_BUDGET, seed=s).search() == sol.first_action
-               for s in range(200))
+    hits = sum(POMCP(model, sims=FIRST_ACTION_BUDGET, seed=s, preset="paper").search()
+               == sol.first_action for s in range(200))
     print(case, "gap", round(gap, 3), "hits", hits, "/ 200")
     assert hits >= 190
 
 
 def test_first_action_k2_quick():
     _, model, sol = simple(2)
-    hits = sum(POMCP(model, sims=FIRST_ACTION_BUDGET, seed=s).search() == sol.first_action
-               for s in range(20))
+    hits = sum(POMCP(model, sims=FIRST_ACTION_BUDGET, seed=s, preset="paper").search()
+               == sol.first_action for s in range(20))
     assert hits >= 19
 
 
@@ -131,7 +131,7 @@ def test_episodes_on_20_random_sa_momdps_reach_the_exact_value():
         planner = POMCP(model, sims=EPISODE_BUDGET, seed=i, preset="qmdp-dp")
         returns = []
         for _ in range(600):
-            planner.reset()
+            planner.restart()
             returns.append(play_episode(model, planner, env))
         mean = float(np.mean(returns))
         ci = FAMILY_Z * float(np.std(returns, ddof=1)) / math.sqrt(len(returns))

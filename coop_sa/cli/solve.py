@@ -34,10 +34,10 @@ def register(sub) -> None:
                    help="pomcp: UCB1 exploration constant (default: the reward range)")
     p.add_argument("--depth", type=int, default=None,
                    help="pomcp: maximum search depth (default: horizon or discount-based)")
-    p.add_argument("--preset", choices=["paper", "qmdp-dp"], default="paper",
-                   help="pomcp: search setting — paper (Silver & Veness: rollouts, mean "
-                        "backups; default) or qmdp-dp (QMDP leaves and priors, Bellman "
-                        "backups; docs/pomcp.md)")
+    p.add_argument("--preset", choices=["paper", "qmdp-dp"], default=None,
+                   help="pomcp: search setting — qmdp-dp (QMDP leaves and priors, Bellman "
+                        "backups; default, as for the POMCP arbiters: docs/pomcp.md) or "
+                        "paper (Silver & Veness: rollouts, mean backups)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=run)
 
@@ -61,17 +61,18 @@ def run(args) -> int:
     elif args.planner == "vi":
         out = _solve_vi(system, model, args)
     else:
-        POMCP = registry.resolve("planners", "pomcp").POMCP
+        pomcp = registry.resolve("planners", "pomcp")
+        preset = pomcp.DEFAULT_PRESET if args.preset is None else args.preset
         sims = args.sims if (args.sims is not None or args.seconds is not None) else 10_000
-        planner = POMCP(model, sims=sims, seconds=args.seconds, seed=args.seed, c=args.c,
-                        depth=args.depth, preset=args.preset)
+        planner = pomcp.POMCP(model, sims=sims, seconds=args.seconds, seed=args.seed, c=args.c,
+                              depth=args.depth, preset=preset)
         action = planner.search()
         stats = planner.root_stats()
         out = {"planner": "pomcp", "model": model.name, "first_action": model.action_labels[action],
                "value": float(stats["q"][action]), "q": _q_dict(model, stats["q"]),
                "visits": {lab: int(n) for lab, n in zip(model.action_labels, stats["visits"],
                                                         strict=True)},
-               "sims": int(stats["sims"]), "seed": args.seed, "preset": args.preset}
+               "sims": int(stats["sims"]), "seed": args.seed, "preset": preset}
     out["seconds"] = round(time.perf_counter() - start, 6)
     if args.json:
         print(json.dumps(out))

@@ -1,8 +1,9 @@
 """The paper's simple k-task example (section 4.6, Figure 4), top to bottom, returning data.
 
 For k = 2, 3, 4: the exact solver's value and Q values at b0, and POMCP's first action and Q
-values at a fixed budget; for k = 2 also the optimal history-dependent policy tree (Figure 4:
-human first; after s1 human, after f1 robot).
+values at a fixed budget (Silver & Veness's search, preset "paper"); for k = 2 also the
+optimal history-dependent policy tree (Figure 4: human first; after s1 human, after f1
+robot).
 """
 
 from __future__ import annotations
@@ -24,7 +25,7 @@ def run(ks: tuple[int, ...] = KS, sims: int = SIMS, seed: int = SEED) -> dict:
         model = build(k=k).to_momdp()
         labels = list(model.action_labels)
         sol = solve_exact(model)
-        planner = POMCP(model, sims=sims, seed=seed)
+        planner = POMCP(model, sims=sims, seed=seed, preset="paper")
         a = planner.search()
         q = planner.root_stats()["q"]
         rows[k] = {"value": sol.value, "q": list(map(float, sol.q)),
