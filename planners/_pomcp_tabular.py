@@ -12,6 +12,7 @@ import numpy as np
 from coop_sa.errors import CoopSAError, ParameterError
 from coop_sa.formalism.belief import ImpossibleObservation, update_belief
 from coop_sa.formalism.momdp import TabularMOMDP
+from planners import _pomcp_arrays as T
 from planners import _pomcp_numba as K
 from planners.rollout import TableRollout
 from planners.value_iteration import fully_observable_values
@@ -25,14 +26,14 @@ class ParticleDeprivation(CoopSAError):
     """No particle of the belief explains what was observed."""
 
 
-def kernel_model(m: TabularMOMDP) -> K.Model:
+def kernel_model(m: TabularMOMDP) -> T.Model:
     """The model as the kernels read it."""
-    return K.Model(m.ptr, m.next_x, m.next_h, m.prob, K.run_cumsum(m.ptr, m.prob), m.reward,
+    return T.Model(m.ptr, m.next_x, m.next_h, m.prob, K.run_cumsum(m.ptr, m.prob), m.reward,
                    np.ascontiguousarray(m.terminal, dtype=np.bool_), int(m.n_obs),
                    int(m.n_hidden), int(m.n_actions))
 
 
-def kernel_search(m: TabularMOMDP, config, rollout, fan_out: int) -> K.Search:
+def kernel_search(m: TabularMOMDP, config, rollout, fan_out: int) -> T.Search:
     """The config (resolved for ``m``) and the rollout as the kernels read them: leaf kind,
     fully observable values where an estimate or a prior reads them, the rollout table."""
     leaf = config.leaf
@@ -47,7 +48,7 @@ def kernel_search(m: TabularMOMDP, config, rollout, fan_out: int) -> K.Search:
     else:
         table = rollout if isinstance(rollout, TableRollout) else TableRollout(rollout)
         cdf = table.for_model(m.n_obs, m.n_actions, m.n_hidden)
-    return K.Search(float(config.c), float(config.discount), config.particles is not None,
+    return T.Search(float(config.c), float(config.discount), config.particles is not None,
                     rollout is not None, cdf, kind,
                     float(leaf) if kind == K.LEAF_CONSTANT else 0.0, v_fo, q_fo,
                     config.prior is not None, int(config.prior_count),
@@ -74,7 +75,7 @@ class TabularBackend:
         self.kmodel = kernel_model(model)
         self.ksearch = kernel_search(model, config, rollout, fan_out)
         rows = self.H * entries
-        self.scratch = K.Scratch(np.zeros(1, np.int64), np.zeros(1, np.int64), np.zeros(1),
+        self.scratch = T.Scratch(np.zeros(1, np.int64), np.zeros(1, np.int64), np.zeros(1),
                                  np.zeros(rows, np.int64), np.zeros((rows, self.H)),
                                  np.zeros(rows))
         cap = INITIAL_NODES if config.sims is None else max(64, min(int(config.sims) + 2,
@@ -84,20 +85,20 @@ class TabularBackend:
         shared = (np.zeros(3, np.int64), np.zeros(n_p, np.int64), np.zeros(n_p, np.int64))
         self.bufs = [self._tree(cap, *shared), self._tree(cap, *shared)]
         self._no_particles = np.zeros(1, dtype=np.int64)
-        root = K.Root(0, 1, np.ones(1), self._no_particles)   # the types of every Root
-        self._simulate = K.typed(K.simulate, 1, rng, self.kmodel, self.ksearch, root,
+        root = T.Root(0, 1, np.ones(1), self._no_particles)   # the types of every Root
+        self._simulate = T.typed(K.simulate, 1, rng, self.kmodel, self.ksearch, root,
                                  self.tree, self.scratch)
-        self._compact = K.typed(K.compact, 0, self.A, self.H, self.tree, self.tree)
-        self._init = K.typed(K.init_root, 0, self.A, self.tree)
+        self._compact = T.typed(K.compact, 0, self.A, self.H, self.tree, self.tree)
+        self._init = T.typed(K.init_root, 0, self.A, self.tree)
         self.reset(None, None, rng)
 
-    def _tree(self, cap: int, counts, p_h, p_next) -> K.Tree:
+    def _tree(self, cap: int, counts, p_h, p_next) -> T.Tree:
         """Node and Q arrays for ``cap`` nodes, outcomes for its share of them; the counts
         and the particles are shared by both buffers."""
         A, H = self.A, self.H
         beliefs = self.cfg.node_beliefs
         n_o = cap * min(self.ksearch.fan_out, 4) if beliefs else 1
-        return K.Tree(counts, np.zeros(cap, np.int64), np.zeros(cap, np.int64),
+        return T.Tree(counts, np.zeros(cap, np.int64), np.zeros(cap, np.int64),
                       np.zeros(cap, np.int64), np.zeros(cap, np.int64), np.zeros(cap, np.int64),
                       np.zeros(cap), np.zeros((cap if beliefs else 1) * H),
                       np.zeros(cap * A, np.int64), np.zeros(cap * A),
@@ -109,7 +110,7 @@ class TabularBackend:
                 np.zeros(n * self.H), np.zeros(n))
 
     @property
-    def tree(self) -> K.Tree:
+    def tree(self) -> T.Tree:
         """The live tree (``bufs[1]`` is the spare that tree reuse compacts into)."""
         return self.bufs[0]
 
@@ -125,9 +126,9 @@ class TabularBackend:
             grown = buf._replace(p_h=p_h, p_next=p_next)
             if nodes_full:
                 grown = self._tree(self.cap * 2, counts, p_h, p_next)._replace(
-                    **{k: getattr(buf, k) for k in K.Tree._fields if k.startswith("o_")})
+                    **{k: getattr(buf, k) for k in T.Tree._fields if k.startswith("o_")})
             if self.cfg.node_beliefs and counts[2] + depth * fan_out > len(buf.o_x):
-                o_names = [k for k in K.Tree._fields if k.startswith("o_")]
+                o_names = [k for k in T.Tree._fields if k.startswith("o_")]
                 bigger = self._outcome_arrays(2 * len(buf.o_x) + depth * fan_out)
                 grown = grown._replace(**dict(zip(o_names, bigger, strict=True)))
             if i == 0:
@@ -190,7 +191,7 @@ class TabularBackend:
                 path_r=np.zeros(depth))
         if not self.cfg.node_beliefs and len(self.tree.v_b) >= self.H:
             self.tree.v_b[:self.H] = self.belief()
-        root = K.Root(t, depth, self.cdf, self.root_particles)
+        root = T.Root(t, depth, self.cdf, self.root_particles)
         done = 0
         while done < n:
             done += self._simulate(n - done, rng, self.kmodel, self.ksearch, root, self.tree,

@@ -35,6 +35,7 @@ import numpy as np
 
 from coop_sa.errors import ParameterError
 from coop_sa.formalism.momdp import TabularMOMDP
+from planners import _pomcp_arrays as T  # noqa: F401 - the kernels' named tuples, for inspection
 from planners import _pomcp_numba as K  # noqa: F401 - the compiled kernels, for inspection
 from planners._pomcp_py import GenerativeBackend
 from planners._pomcp_tabular import LEAVES, ParticleDeprivation, TabularBackend

@@ -219,7 +219,7 @@ def test_the_planner_owns_its_clock_rng_and_position(k3):
 
 @pytest.mark.parametrize("particles", [None, 30])
 def test_kernel_arguments_keep_the_types_the_kernels_were_typed_for(k3, particles):
-    """The backend calls machine code typed once (``_pomcp_numba.typed``); after the arrays
+    """The backend calls machine code typed once (``_pomcp_arrays.typed``); after the arrays
     grow and the tree is compacted into the spare buffers the arguments still have those
     types (a call with other types would read memory wrongly)."""
     from games.uav.model import UAVParams, cached_momdp
@@ -232,7 +232,7 @@ def test_kernel_arguments_keep_the_types_the_kernels_were_typed_for(k3, particle
     p.update(a, int(model.next_x[model.entries(a, model.x0, 0)][0]))
     p.search(sims=3000)
     assert be.cap > 64 and (particles is None or len(be.tree.p_h) > 64)
-    root = pomcp_module.K.Root(p.t, p.max_depth(), be.cdf, be.root_particles)
+    root = pomcp_module.T.Root(p.t, p.max_depth(), be.cdf, be.root_particles)
     for kernel, args in ((pomcp_module.K.simulate, (1, p.rng, be.kmodel, be.ksearch, root,
                                                     be.tree, be.scratch)),
                          (pomcp_module.K.compact, (0, be.A, be.H, be.bufs[0], be.bufs[1])),
