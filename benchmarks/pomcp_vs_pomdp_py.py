@@ -63,8 +63,9 @@ def uav_momdp() -> TabularMOMDP:
 
 
 # pomdp_py side ----------------------------------------------------------------------------
-def pomdp_py_tabular_agent(model: TabularMOMDP, n_particles: int):
-    """A pomdp_py Agent over the same tabular model (state (x, h), observation x')."""
+def _pomdp_py_values():
+    """pomdp_py State, Observation and Action classes over our integers (hashable, and the
+    state immutable: it spares pomdp_py its belief deep copies)."""
     import pomdp_py
 
     class S(pomdp_py.State):
@@ -78,7 +79,7 @@ def pomdp_py_tabular_agent(model: TabularMOMDP, n_particles: int):
         def __eq__(self, other):
             return self.xh == other.xh
 
-        def __deepcopy__(self, memo):  # immutable: spare pomdp_py its belief deep copies
+        def __deepcopy__(self, memo):
             return self
 
     class Obs(pomdp_py.Observation):
@@ -101,14 +102,16 @@ def pomdp_py_tabular_agent(model: TabularMOMDP, n_particles: int):
         def __eq__(self, other):
             return self.a == other.a
 
-    X, H, A = model.n_obs, model.n_hidden, model.n_actions
-    states = {(x, h): S((x, h)) for x in range(X) for h in range(H)}
-    obs = [Obs(x) for x in range(X)]
-    actions = [Act(a) for a in range(A)]
+    return S, Obs, Act
+
+
+def _successor_table(model: TabularMOMDP, states: dict) -> dict:
+    """(a, x, h) -> (cumulative probabilities, successor states, rewards); a terminal x is
+    absorbing with reward 0 (pomdp_py has no terminal states)."""
     table = {}
-    for a in range(A):
-        for x in range(X):
-            for h in range(H):
+    for a in range(model.n_actions):
+        for x in range(model.n_obs):
+            for h in range(model.n_hidden):
                 if model.terminal[x]:
                     table[(a, x, h)] = ([1.0], [states[(x, h)]], [0.0])
                     continue
@@ -117,6 +120,19 @@ def pomdp_py_tabular_agent(model: TabularMOMDP, n_particles: int):
                                     [states[(int(x2), int(h2))] for x2, h2 in
                                      zip(model.next_x[s], model.next_h[s], strict=True)],
                                     list(model.reward[s]))
+    return table
+
+
+def pomdp_py_tabular_agent(model: TabularMOMDP, n_particles: int):
+    """A pomdp_py Agent over the same tabular model (state (x, h), observation x')."""
+    import pomdp_py
+
+    S, Obs, Act = _pomdp_py_values()
+    X, H, A = model.n_obs, model.n_hidden, model.n_actions
+    states = {(x, h): S((x, h)) for x in range(X) for h in range(H)}
+    obs = [Obs(x) for x in range(X)]
+    actions = [Act(a) for a in range(A)]
+    table = _successor_table(model, states)
     last_reward = [0.0]
 
     class T(pomdp_py.TransitionModel):
