@@ -113,6 +113,7 @@ def typed(kernel, *args):
     """The machine code of ``kernel`` for the types of ``args`` (from the disk cache, else
     compiled now), to be called with arguments of exactly those types. A call through the
     dispatcher types every argument first, and it types a named tuple in Python, field by
-    field: about 40 us for ``simulate``'s, measured, a fifth of a 300-simulation UAV search.
-    So a backend types its kernels once, from the arguments it builds, and calls them here."""
+    field: measured, 57 us a call for ``simulate``'s tuples (18 us for the same arrays as
+    flat arguments), a seventh of a 300-simulation UAV search. So a backend types its
+    kernels once, from the arguments it builds, and calls the machine code (18-20 us)."""
     return kernel.compile(tuple(nb.typeof(a) for a in args))
