@@ -18,7 +18,7 @@ import numpy as np
 
 from coop_sa.play.episode import run_episode
 from games.angry_birds.env import raw_env
-from games.angry_birds.levels import LEVEL_SETS, shipped_levels
+from games.angry_birds.levels import EXPERIMENT_LEVEL_SET, LEVEL_SETS, shipped_levels
 from games.angry_birds.physics import World
 from operators.angry_birds import GreedyPlayer, KnownPlayer, RandomPlayer
 from planners.baselines import AlwaysArbiter
@@ -78,8 +78,8 @@ def main() -> None:
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--shots", type=int, default=200, help="shots for the physics rate")
     parser.add_argument("--learned", action="store_true", help="also time the learned player")
-    parser.add_argument("--level-set", choices=LEVEL_SETS, default="competition",
-                        help="shipped level set (competition)")
+    parser.add_argument("--level-set", choices=LEVEL_SETS, default=EXPERIMENT_LEVEL_SET,
+                        help=f"shipped level set ({EXPERIMENT_LEVEL_SET})")
     parser.add_argument("--players", default=None,
                         help="comma list of players to time (default: all)")
     args = parser.parse_args()

@@ -2,7 +2,8 @@
 
 One module, used by ``play``, ``replay``, tournaments, training and the experiments, so that
 every "mean +- 95% CI" the project prints means the same thing: half-width
-t_{0.975, n-1} * s / sqrt(n), and no interval at all (nan) below two values.
+t_{0.975, n-1} * s / sqrt(n), and no interval at all (nan) below two values, which
+``mean_text`` prints as "no interval", never as a zero-width one.
 """
 
 from __future__ import annotations
@@ -27,6 +28,15 @@ def mean_ci(values) -> tuple[float, float, float]:
     return mean, std, half
 
 
+def mean_se_ci(values) -> dict[str, float]:
+    """``n``, ``mean``, standard error ``se``, the t 95% half-width ``ci95`` and the interval
+    ``lo``, ``hi`` (all nan but ``n`` and ``mean`` below 2 values; everything nan for none)."""
+    n = len(values)
+    mean, std, half = mean_ci(values)
+    se = std / math.sqrt(n) if n > 1 else math.nan
+    return {"n": n, "mean": mean, "se": se, "ci95": half, "lo": mean - half, "hi": mean + half}
+
+
 def paired_p_value(diffs) -> float:
     """Two-sided paired t-test p-value of ``diffs`` (nan if undefined: < 2 pairs or no
     spread)."""
@@ -41,3 +51,13 @@ def paired_difference(a, b) -> tuple[float, float, float]:
     diffs = np.asarray(a, dtype=np.float64) - np.asarray(b, dtype=np.float64)
     mean, _, half = mean_ci(diffs)
     return mean, half, paired_p_value(diffs)
+
+
+def mean_text(mean: float, half: float, n: int, what: str = "game", fmt: str = ".3f",
+              half_fmt: str | None = None) -> str:
+    """``3.450 ± 0.635``; below two values ``4.000 (no interval: 1 game)``: one value has no
+    spread to measure, and a zero-width interval would claim certainty. ``half`` may be any
+    spread (a CI half-width, a standard error)."""
+    if n < 2 or not math.isfinite(half):
+        return f"{mean:{fmt}} (no interval: {n} {what}{'' if n == 1 else 's'})"
+    return f"{mean:{fmt}} ± {half:{half_fmt or fmt}}"

@@ -21,12 +21,16 @@ from typing import Any
 import numpy as np
 
 from coop_sa.errors import ParameterError, PluginError
+from games.angry_birds import levels as level_sets
 from games.angry_birds.env import scene_from_observation
 from games.angry_birds.physics import BLOCK, PIG, TNT, World
 from games.angry_birds.pieces import GROUND_Y, MATERIAL_NAMES
 from operators.angry_birds import GreedyPlayer, LaunchPlayer, Shot, first_hit, pig_positions
 
 WEIGHTS = Path(__file__).with_name("angry_birds_learned.pt")
+# the level styles `coop-sa train angry-birds --level-set` offers (read through the
+# registry) and its default
+LEVEL_SETS, DEFAULT_LEVEL_SET = level_sets.LEVEL_SETS, level_sets.EXPERIMENT_LEVEL_SET
 KINDS = ("pig", "support", "round", "tnt")
 N_FEATURES = 21
 
@@ -131,7 +135,7 @@ def _net(torch, hidden: int):
 
 
 def collect(levels: int, seed: int, per_state: int, angle_noise: float, power_noise: float,
-            progress=None, style: str = "competition") -> tuple[np.ndarray, np.ndarray]:
+            progress=None, style: str = DEFAULT_LEVEL_SET) -> tuple[np.ndarray, np.ndarray]:
     """Simulated (features, kills) of candidate shots in generated levels; the game moves
     on by a random one of the simulated shots, so later states are seen too."""
     from games.angry_birds.env import raw_env
@@ -171,7 +175,7 @@ def collect(levels: int, seed: int, per_state: int, angle_noise: float, power_no
 def train(levels: int = 120, seed: int = 0, per_state: int = 8, epochs: int = 200,
           hidden: int = 64, lr: float = 1e-3, angle_noise: float = 0.5,
           power_noise: float = 0.02, out: str | Path = WEIGHTS, progress=None,
-          data: str | Path | None = None, style: str = "competition") -> dict[str, Any]:
+          data: str | Path | None = None, style: str = DEFAULT_LEVEL_SET) -> dict[str, Any]:
     """Collect simulated shots in generated levels of ``style`` (the generator's), fit the
     scorer (MSE on kills, the epoch with the lowest validation error is kept), save weights
     to ``out``. ``data``: an .npz of collected shots, reused if it exists, else written

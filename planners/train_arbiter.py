@@ -24,6 +24,7 @@ from coop_sa.errors import ParameterError
 from coop_sa.play import registry
 from coop_sa.play.arbiter_env import ArbiterEnv
 from coop_sa.play.episode import run_episode
+from coop_sa.play.players import draw_players, player_rng
 from planners.learned_arbiter import META_FILE, POLICY_FILE, LearnedArbiter, algorithm_class
 
 ALGOS = ("recurrent-ppo", "ppo", "dqn")
@@ -170,17 +171,16 @@ def evaluate(config: TrainConfig, policy_dir: str, progress: bool = True) -> dic
     arbiters = {"learned": LearnedArbiter(path=policy_dir)}
     for name in config.references or []:
         arbiters[name] = registry.build("arbiters", name, {}, config.game_args)
-    draw = np.random.default_rng(np.random.SeedSequence([config.seed, 7919]))
-    picks = {a: draw.integers(len(pool), size=config.eval_episodes)
-             for a, pool in env.pools.items()}
+    draw = player_rng(config.seed)   # the same players on seed i for every arbiter
+    lineups = [draw_players(env.pools, env.names, draw) for _ in range(config.eval_episodes)]
     returns: dict[str, np.ndarray] = {}
     for label, arbiter in arbiters.items():
         values = []
         for i in tqdm(range(config.eval_episodes), desc=f"evaluate {label}", unit="game",
                       file=sys.stderr, disable=not progress):
-            ops = {a: pool[int(picks[a][i])] for a, pool in env.pools.items()}
-            players = {a: env.names[a][int(picks[a][i])] for a in env.pools}
-            result = run_episode(env.game, arbiter, ops, seed=i, options={"players": players})
+            lineup = lineups[i]
+            result = run_episode(env.game, arbiter, lineup.operators, seed=i,
+                                 options=lineup.options())
             values.append(result.total_reward)
         returns[label] = np.asarray(values)
     out: dict[str, Any] = {"episodes": config.eval_episodes,

@@ -13,7 +13,7 @@ from coop_sa.errors import CoopSAError
 
 # Modules under coop_sa.cli that define ``register(subparsers)``; each adds its commands.
 COMMAND_MODULES = ["spec", "solve", "policy", "tournament", "logs", "replay", "play", "train",
-                   "train_arbiter", "reproduce", "analyze"]
+                   "train_arbiter", "reproduce", "analyze", "list"]
 
 
 class OneLineParser(argparse.ArgumentParser):

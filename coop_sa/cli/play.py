@@ -1,4 +1,5 @@
-"""``coop-sa play GAME``: play games with an arbiter and operators, print the mean ± 95% CI.
+"""``coop-sa play GAME``: play games with an arbiter and operators, print the mean ± 95% CI
+of the game's metric (``coop_sa.play.metric``: UAV petrol, Angry Birds pigs killed).
 
 Nothing here knows a particular game: the game, the operators and the arbiter are registry
 names (built-in, entry point or ``package.module:Name``). ``--known`` / ``--unknown`` are
@@ -14,25 +15,27 @@ import os
 import sys
 from typing import Any
 
-import numpy as np
-
 from coop_sa.cli.record_options import add_record_arguments, recorder_from_args
 from coop_sa.errors import ParameterError, SessionAborted
 from coop_sa.limits import seed_argument
 from coop_sa.play import registry
-from coop_sa.play.episode import identity_options, mismatch_summary
+from coop_sa.play.episode import mismatch_summary
+from coop_sa.play.metric import episode_metric, game_metric, metric_name
+from coop_sa.play.players import draw_players, player_rng
 from coop_sa.play.provenance import built_from
 from coop_sa.recording.recorder import run_recorded
+from coop_sa.stats import mean_ci, mean_text
 
 ALIASES = {"known": "known_0", "unknown": "unknown_0"}
 
 
 def register(sub) -> None:
     p = sub.add_parser(
-        "play", help="play a game with an arbiter and operators; mean reward with 95%% CI",
+        "play", help="play a game with an arbiter and operators; mean result with 95%% CI",
         description="Play GAMES episodes of GAME (seeds SEED, SEED+1, ...) with the given "
-                    "arbiter and operators and print the mean team reward (for Angry Birds: "
-                    "pigs killed) with a 95% confidence interval. See docs/angry_birds.md.")
+                    "arbiter and operators and print the mean of the game's metric (UAV: "
+                    "petrol; Angry Birds: pigs killed; else the team reward) with a 95% "
+                    "confidence interval. See docs/angry_birds.md and docs/uav.md.")
     p.add_argument("game", help="game name (e.g. angry-birds) or package.module:factory")
     p.add_argument("--known", metavar="NAME", help="operator of agent known_0")
     p.add_argument("--unknown", metavar="NAME",
@@ -54,6 +57,13 @@ def register(sub) -> None:
     p.add_argument("--seed", type=seed_argument, default=0,
                    help="seed of the first episode (default 0)")
     p.add_argument("--level", metavar="FILE", help="level file (game argument level=FILE)")
+    p.add_argument("--level-set", metavar="SET",
+                   help="shipped level set (game argument level_set=SET; Angry Birds: easy, "
+                        "the game's default, or competition)")
+    p.add_argument("--metric", metavar="KEY",
+                   help="what to report: 'return' (the team reward) or a key of the game's "
+                        "episode_info(), as a tournament's [run] metric (default: the game's "
+                        "own, e.g. petrol for uav, else return)")
     p.add_argument("--game-arg", action="append", default=[], metavar="KEY=VALUE",
                    help="keyword argument for the game factory (VALUE is JSON, else a "
                         "string); repeatable")
@@ -112,25 +122,58 @@ def _view_kwargs(args, game_kwargs: dict, choices: dict[str, list[str]]) -> dict
     return view
 
 
-def confidence(values: list[float]) -> tuple[float, float]:
-    """Mean and the half-width of its 95% Student-t interval (0 for one value)."""
-    from scipy import stats
-
-    x = np.asarray(values, dtype=np.float64)
-    mean = float(x.mean())
-    if len(x) < 2:
-        return mean, 0.0
-    half = float(stats.t.ppf(0.975, len(x) - 1) * x.std(ddof=1) / math.sqrt(len(x)))
-    return mean, half
-
-
 def bounded(mean: float, half: float, bounds) -> tuple[float, float]:
     """The interval mean +- half, clipped to the metric's ``(low, high)`` range if the game
-    declares one (``metadata["reward_bounds"]``): no interval claims impossible values."""
+    declares one (``metadata["reward_bounds"]``): no interval claims impossible values (nan,
+    no interval, stays nan)."""
     low, high = mean - half, mean + half
+    if not math.isfinite(half):
+        return low, high
     if bounds is not None:
         low, high = max(low, float(bounds[0])), min(high, float(bounds[1]))
     return low, high
+
+
+def _operator_choices(args) -> dict[str, list[str]]:
+    """Agent -> the operator names given for it (``--known``, ``--unknown``, ``--op``)."""
+    choices: dict[str, list[str]] = {}
+    for alias, agent in ALIASES.items():
+        value = getattr(args, alias)
+        if value:
+            choices[agent] = [v.strip() for v in value.split(",") if v.strip()]
+    for agent, name in _pairs(args.op, "--op"):
+        choices[agent] = [v.strip() for v in name.split(",") if v.strip()]
+    empty = [a for a, names in choices.items() if not names]
+    if empty:
+        raise ParameterError(f"no operator name given for {', '.join(empty)} (a name, or a "
+                             "comma list such as random,greedy)")
+    return choices
+
+
+def _pools(args, agents: list[str], choices: dict[str, list[str]],
+           game_kwargs: dict[str, Any]) -> dict[str, list[Any]]:
+    """Agent -> its operators, one per name given (each name built once, with its
+    ``--op-arg``s), in the order given: what ``draw_players`` draws from."""
+    unknown_agents = sorted(set(choices) - set(agents))
+    if unknown_agents:
+        raise ParameterError(f"game {args.game!r} has no operator agent "
+                             f"{', '.join(unknown_agents)}; its operators are "
+                             f"{', '.join(agents)}")
+    missing = [a for a in agents if a not in choices]
+    if missing:
+        raise ParameterError(f"no operator for {', '.join(missing)} (use --op AGENT=NAME"
+                             + (" or --known/--unknown" if set(missing) & set(ALIASES.values())
+                                else "") + ")")
+    op_kwargs: dict[str, dict[str, Any]] = {a: {} for a in agents}
+    for key, value in _pairs(args.op_arg, "--op-arg"):
+        agent, dot, arg = key.partition(".")
+        if not dot or agent not in op_kwargs:
+            raise ParameterError(f"--op-arg {key!r}: expected AGENT.KEY with AGENT one of "
+                                 f"{', '.join(agents)}")
+        op_kwargs[agent][arg] = _value(value)
+    built = {a: {n: registry.build("operators", n, op_kwargs[a], game_kwargs)
+                 for n in choices[a]} for a in agents}
+    return {a: [built[a][n] for n in choices[a]] for a in agents}
 
 
 def run(args) -> int:
@@ -143,45 +186,21 @@ def run(args) -> int:
     game_kwargs = {k: _value(v) for k, v in _pairs(args.game_arg, "--game-arg")}
     if args.level:
         game_kwargs["level"] = args.level
-    choices: dict[str, list[str]] = {}
-    for alias, agent in ALIASES.items():
-        value = getattr(args, alias)
-        if value:
-            choices[agent] = [v.strip() for v in value.split(",") if v.strip()]
-    for agent, name in _pairs(args.op, "--op"):
-        choices[agent] = [v.strip() for v in name.split(",") if v.strip()]
-    empty = [a for a, names in choices.items() if not names]
-    if empty:
-        raise ParameterError(f"no operator name given for {', '.join(empty)} (a name, or a "
-                             "comma list such as random,greedy)")
+    if args.level_set:
+        game_kwargs["level_set"] = args.level_set
+    choices = _operator_choices(args)
     view = _view_kwargs(args, game_kwargs, choices)
     env = registry.build("games", args.game, {**game_kwargs, **view})
     agents = list(env.possible_agents)
-    unknown_agents = sorted(set(choices) - set(agents[1:]))
-    if unknown_agents:
-        raise ParameterError(f"game {args.game!r} has no operator agent "
-                             f"{', '.join(unknown_agents)}; its operators are "
-                             f"{', '.join(agents[1:])}")
-    missing = [a for a in agents[1:] if a not in choices]
-    if missing:
-        raise ParameterError(f"no operator for {', '.join(missing)} (use --op AGENT=NAME"
-                             + (" or --known/--unknown" if set(missing) & set(ALIASES.values())
-                                else "") + ")")
-    op_kwargs: dict[str, dict[str, Any]] = {a: {} for a in agents[1:]}
-    for key, value in _pairs(args.op_arg, "--op-arg"):
-        agent, dot, arg = key.partition(".")
-        if not dot or agent not in op_kwargs:
-            raise ParameterError(f"--op-arg {key!r}: expected AGENT.KEY with AGENT one of "
-                                 f"{', '.join(agents[1:])}")
-        op_kwargs[agent][arg] = _value(value)
-    pools = {a: {n: registry.build("operators", n, op_kwargs[a], game_kwargs)
-                 for n in choices[a]} for a in agents[1:]}
+    pools = _pools(args, agents[1:], choices, game_kwargs)
     arbiter_kwargs = {k: _value(v) for k, v in _pairs(args.arbiter_arg, "--arbiter-arg")}
     arbiter = registry.build("arbiters", args.arbiter, arbiter_kwargs, game_kwargs)
     recorder = recorder_from_args(args, game=args.game, game_args=game_kwargs,
                                   meta={"command": "play"})
-    draw = np.random.default_rng(np.random.SeedSequence([args.seed, 7919]))
+    metric = args.metric or game_metric(env)
+    draw = player_rng(args.seed)
     totals: list[float] = []
+    values: list[float] = []
     infos: list[dict] = []
     film = None
     by_identity: dict[str, list[float]] = {}
@@ -191,13 +210,8 @@ def run(args) -> int:
     try:
         for i in bar:
             seed = args.seed + i
-            operators, players = {}, {}
-            for agent in agents[1:]:
-                names = choices[agent]
-                players[agent] = names[int(draw.integers(len(names)))] if len(names) > 1 \
-                    else names[0]
-                operators[agent] = pools[agent][players[agent]]
-            options = {"players": players, **identity_options(operators, players)}
+            lineup = draw_players(pools, choices, draw)
+            operators, players, options = lineup.operators, lineup.players, lineup.options()
             on_step = None
             if args.render and i == 0:
                 film, on_step = _filming(arbiter)
@@ -206,9 +220,10 @@ def run(args) -> int:
             result = run_recorded(recorder, env, arbiter, operators, seed, on_step=on_step,
                                   options=options)
             totals.append(result.total_reward)
+            values.append(episode_metric(result, metric, args.game))
             infos.append(result.info)
             key = ",".join(f"{a}={players[a]}" for a in agents[1:])
-            by_identity.setdefault(key, []).append(result.total_reward)
+            by_identity.setdefault(key, []).append(values[-1])
     except SessionAborted:
         env.close()
         where = "not recorded (--no-record)"
@@ -225,38 +240,68 @@ def run(args) -> int:
         recorder.close()
     if film is not None:
         film.save(args.render, view["fps"])
-    mean, half = confidence(totals)
-    metadata = getattr(env.unwrapped, "metadata", {})
-    reward_name = metadata.get("reward_name", "reward")
-    low, high = bounded(mean, half, metadata.get("reward_bounds"))
-    summary = {"game": args.game, "arbiter": args.arbiter, "operators": choices,
-               "games": len(totals), "seed": args.seed, "mean_reward": mean,
-               f"mean_{reward_name}": mean, "ci95": half, "ci95_low": low,
-               "ci95_high": high, "rewards": totals,
-               "model_mismatches": [i.get("model_mismatches") for i in infos],
-               "by_players": {k: {"games": len(v), "mean": confidence(v)[0],
-                                  "ci95": confidence(v)[1]} for k, v in by_identity.items()}}
+    summary = _summary(args, env, choices, metric, totals, values, infos, by_identity)
     if args.json:
         print(json.dumps(summary))
     else:
-        print(f"{args.game}: arbiter {args.arbiter}, "
-              + ", ".join(f"{a}={'|'.join(n)}" for a, n in choices.items())
-              + f", {len(totals)} games from seed {args.seed}")
-        clipped = (low, high) != (mean - half, mean + half)
-        bounds = metadata.get("reward_bounds")
-        print(f"mean {reward_name} {mean:.3f} ± {half:.3f} (95% CI [{low:.3f}, {high:.3f}]"
-              + (f", Student t clipped to the range of {reward_name} [{bounds[0]}, {bounds[1]}]"
-                 if clipped else "") + ")")
-        if len(by_identity) > 1:
-            for k, v in sorted(by_identity.items()):
-                m, h = confidence(v)
-                print(f"  {k}: {m:.3f} ± {h:.3f} over {len(v)} games")
-        mismatches = mismatch_summary(infos)
-        if mismatches is not None:
-            print(mismatches)
+        _print_summary(args, summary, choices, infos)
         if film is not None:
             print(f"wrote {args.render} ({len(film.frames)} frames)")
     return 0
+
+
+def _finite(x: float) -> float | None:
+    """JSON has no nan: an interval that does not exist (one game) is null."""
+    return x if math.isfinite(x) else None
+
+
+def _summary(args, env, choices: dict[str, list[str]], metric: str, totals: list[float],
+             values: list[float], infos: list[dict], by_identity: dict[str, list[float]]
+             ) -> dict[str, Any]:
+    """The run's summary (``--json`` prints it): the metric's mean and 95% CI (clipped to the
+    game's reward bounds when the metric is the return), per drawn players too."""
+    metadata = getattr(env.unwrapped, "metadata", {})
+    name = metric_name(env, metric)
+    bounds = metadata.get("reward_bounds") if metric == "return" else None
+    mean, _, half = mean_ci(values)
+    low, high = bounded(mean, half, bounds)
+    groups = {}
+    for k, v in by_identity.items():
+        m, _, h = mean_ci(v)
+        groups[k] = {"games": len(v), "mean": m, "ci95": _finite(h)}
+    return {"game": args.game, "arbiter": args.arbiter, "operators": choices,
+            "games": len(values), "seed": args.seed, "metric": metric, "metric_name": name,
+            "mean_reward": mean_ci(totals)[0],
+            f"mean_{name}": mean, "ci95": _finite(half), "ci95_low": _finite(low),
+            "ci95_high": _finite(high), "bounds": list(bounds) if bounds else None,
+            "rewards": totals, "values": values,
+            "model_mismatches": [i.get("model_mismatches") for i in infos],
+            "by_players": groups}
+
+
+def _print_summary(args, s: dict[str, Any], choices: dict[str, list[str]],
+                   infos: list[dict]) -> None:
+    name, n, mean = s["metric_name"], s["games"], s[f"mean_{s['metric_name']}"]
+    print(f"{args.game}: arbiter {args.arbiter}, "
+          + ", ".join(f"{a}={'|'.join(names)}" for a, names in choices.items())
+          + f", {n} games from seed {args.seed}")
+    half = s["ci95"] if s["ci95"] is not None else math.nan
+    line = f"mean {name} {mean_text(mean, half, n)}"
+    if s["ci95"] is not None:
+        low, high, bounds = s["ci95_low"], s["ci95_high"], s["bounds"]
+        clipped = (low, high) != (mean - half, mean + half)
+        line += (f" (95% CI [{low:.3f}, {high:.3f}]"
+                 + (f", Student t clipped to the range of {name} [{bounds[0]}, {bounds[1]}]"
+                    if clipped else "") + ")")
+    print(line)
+    if len(s["by_players"]) > 1:
+        for k, v in sorted(s["by_players"].items()):
+            h = v["ci95"] if v["ci95"] is not None else math.nan
+            print(f"  {k}: {mean_text(v['mean'], h, v['games'])}"
+                  + (f" over {v['games']} games" if v["games"] > 1 else ""))
+    mismatches = mismatch_summary(infos)
+    if mismatches is not None:
+        print(mismatches)
 
 
 def _filming(arbiter):

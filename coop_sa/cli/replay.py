@@ -10,16 +10,9 @@ from collections import Counter, defaultdict
 from pathlib import Path
 
 from coop_sa.errors import CoopSAError, ParameterError
-from coop_sa.estimation.counts import (
-    DEFAULT_LEVEL,
-    DEFAULT_PRIOR,
-    INTERVAL_METHOD,
-    SUPPORTS,
-    count_transitions,
-    pooled_rate,
-)
-from coop_sa.estimation.estimate import estimate
+from coop_sa.estimation.counts import DEFAULT_LEVEL, DEFAULT_PRIOR, SUPPORTS
 from coop_sa.estimation.latent import DEFAULT_BOOTSTRAP, DEFAULT_RESTARTS
+from coop_sa.estimation.pipeline import EstimateOptions, estimate_model
 from coop_sa.play.agents import operator_of
 from coop_sa.recording.reader import (
     EpisodeLog,
@@ -28,6 +21,7 @@ from coop_sa.recording.reader import (
     read_logs,
     replay_episode,
 )
+from coop_sa.stats import mean_se_ci, mean_text
 
 
 def register(sub) -> None:
@@ -95,13 +89,10 @@ def register(sub) -> None:
     p.set_defaults(func=run)
 
 
-def _mean_se(values: list[float]) -> tuple[float, float]:
-    n = len(values)
-    mean = sum(values) / n
-    if n < 2:
-        return mean, float("nan")
-    var = sum((v - mean) ** 2 for v in values) / (n - 1)
-    return mean, math.sqrt(var / n)
+def _mean_se(values: list[float]) -> tuple[float, float | None]:
+    """The mean and its standard error (None below two values: JSON has no nan)."""
+    stats = mean_se_ci(values)
+    return stats["mean"], stats["se"] if stats["n"] > 1 else None
 
 
 def _player(ep: EpisodeLog, op: str, prof) -> str:
@@ -151,14 +142,21 @@ def _print_summary(s: dict) -> None:
           f"({s['rounds']} operator steps), games "
           + ", ".join(f"{g} x{n}" for g, n in s["games"].items()))
     if "mean_return" in s:
-        print(f"mean return {s['mean_return']:.4g} ± {s['se_return']:.2g} (SE) over "
-              f"{s['complete']} complete episodes")
+        se = " (SE)" if s["se_return"] is not None else ""
+        print(f"mean return {_with_se(s['mean_return'], s['se_return'], s['complete'])}{se} "
+              f"over {s['complete']} complete episode{'s' if s['complete'] != 1 else ''}")
     print("players (operator(profile): episodes, steps):")
     for name, v in sorted(s["players"].items()):
         print(f"  {name}: {v['episodes']} episodes, {v['steps']} steps")
     print("arbiters (episodes, mean return ± SE):")
     for name, v in sorted(s["arbiters"].items()):  # label, else the name it was built from
-        print(f"  {name}: {v['episodes']} episodes, {v['mean_return']:.4g} ± {v['se']:.2g}")
+        print(f"  {name}: {v['episodes']} episodes, "
+              f"{_with_se(v['mean_return'], v['se'], v['episodes'])}")
+
+
+def _with_se(mean: float, se: float | None, n: int) -> str:
+    """``-8.233 ± 0.58``, or ``-20 (no interval: 1 episode)``."""
+    return mean_text(mean, se if se is not None else math.nan, n, "episode", ".4g", ".2g")
 
 
 def _render(args, episodes: list[EpisodeLog]) -> None:
@@ -301,55 +299,37 @@ def parse_rates(items: list[str]) -> dict[str, list[tuple[str, str]]]:
 
 
 def _write_estimate(args, episodes: list[EpisodeLog], dropped: dict[str, int]) -> None:
+    """``--estimate``: the estimation pipeline (``coop_sa.estimation.pipeline``) on the
+    episodes, its spec and report written, what it found printed."""
     from tqdm import tqdm
 
-    from coop_sa.formalism.spec import dumps_spec, load_spec
+    from coop_sa.formalism.spec import load_spec
     latent = parse_latent(args.latent)
-    rates = parse_rates(args.rate)
-    counts = count_transitions(episodes, include_incomplete=args.include_incomplete)
     bar = tqdm(total=(args.restarts + max(args.bootstrap, 0)) * len(latent),
                desc="EM restarts and bootstrap", unit="fit", file=sys.stderr,
                disable=not latent or None)
-    em = {"seed": args.em_seed, "restarts": args.restarts,
-          "bootstrap_samples": args.bootstrap, "progress": lambda: bar.update()}
-    est = estimate(counts, prior=args.prior, level=args.level, support=args.support,
-                   latent=latent, em=em)
-    bar.close()
-    template = load_spec(args.template) if args.template else None
     out = Path(args.estimate)
     side = Path(args.report) if args.report else out.with_suffix(".estimate.json")
-    system = est.to_system(template=template, hidden=args.hidden, name=out.stem)
-    system.meta["estimate"] = {**system.meta.get("estimate", {}), "table": side.name}
-    where = f"template {args.template}" if template else "the logged step rewards"
-    header = (f"Estimated by coop-sa replay from {est.episodes} episode(s), "
-              f"{est.transitions} operator transitions; rewards from {where}.\n"
-              f"Posterior mean under a symmetric Dirichlet({est.prior}) prior over each row's "
-              f"{est.support} support"
-              + (f"; EM for {', '.join(latent)}" if latent else "")
-              + f";\ncounts and {est.level:.0%} intervals ({INTERVAL_METHOD}"
-              + ("; bootstrap for EM" if latent else "") + f") are in {side.name}.")
-    report = est.to_json()
-    report["rewards"] = f"from {where}"
-    report["dropped"] = {**dropped, "incomplete": est.skipped_incomplete}
-    for op, entry in report["operators"].items():
-        entry["episodes"] = est.episodes
-        if rates:
-            entry["rates"] = {name: pooled_rate(est, op, pairs) for name, pairs in rates.items()}
-    try:
-        out.parent.mkdir(parents=True, exist_ok=True)
-        out.write_text(dumps_spec(system, header=header), encoding="utf-8")
-        side.parent.mkdir(parents=True, exist_ok=True)
-        side.write_text(json.dumps(report, indent=1) + "\n", encoding="utf-8")
-    except OSError as exc:
-        raise CoopSAError(f"cannot write {out}: {exc.strerror}") from None
-    load_spec(out)  # what we wrote must read back
+    template = load_spec(args.template) if args.template else None
+    options = EstimateOptions(
+        prior=args.prior, level=args.level, support=args.support,
+        include_incomplete=args.include_incomplete, latent=latent,
+        em={"seed": args.em_seed, "restarts": args.restarts,
+            "bootstrap_samples": args.bootstrap, "progress": lambda: bar.update()},
+        template=template, template_name=args.template, hidden=args.hidden,
+        name=None if template else out.stem, rates=parse_rates(args.rate),
+        report_name=side.name)
+    model = estimate_model(episodes, options, dropped)
+    bar.close()
+    model.write(out, side)
+    est = model.estimate
     for note in est.notes:
         print(f"note: {note}")
     _print_dynamics(est)
     print(f"wrote {out} and {side}: {len(est.chains)} (operator, profile) chain(s) over "
           f"{len(est.states)} states from {est.episodes} episodes ("
           f"{est.skipped_incomplete} incomplete skipped, {dropped['duplicates']} duplicates "
-          f"and {dropped['other_game']} of other games dropped); rewards from {where}")
+          f"and {dropped['other_game']} of other games dropped); rewards from {model.rewards}")
 
 
 def _print_dynamics(est) -> None:

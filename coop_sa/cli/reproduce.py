@@ -71,10 +71,15 @@ def run_uav(args) -> int:
                             n_f=parse_range(args.nf) if args.nf is not None else None,
                             runs=args.runs, quick=args.quick, workers=args.workers,
                             progress=not args.no_progress, **store_options(args, out))
-    print(experiment.format_rows(result["rows"]))
-    print(result["timing"])
-    print(f"wrote {', '.join(map(str, result['files']))}")
+    print(format_uav(experiment, result))
     return 0
+
+
+def format_uav(experiment, result: dict) -> str:
+    """What ``reproduce uav`` prints (and ``reproduce all`` reports) of the UAV experiment's
+    ``run`` result: the Figure 6 table, the timing line and the files written."""
+    return "\n".join([experiment.format_rows(result["rows"]), result["timing"],
+                      f"wrote {', '.join(map(str, result['files']))}"])
 
 
 def _add_angry_birds(exp, name: str) -> None:

@@ -1,19 +1,20 @@
 """``coop-sa reproduce all``: every experiment of the paper, and a Markdown report.
 
 Runs the simple example (exact solver, policy tree, POMCP against the exact Q values), the UAV
-experiment (Figure 6) and the Angry Birds experiment (Figures 7-8) through their own
-subcommands, and writes ``report.md`` with their tables and figures into ``--out``.
+experiment (Figure 6) and the Angry Birds experiment (Figures 7-8): each experiment's own
+function (``run``, ``run_experiment``, found in the registry's ``experiments`` group), its
+data formatted as ``reproduce uav`` and ``reproduce angry-birds`` print it, and writes
+``report.md`` with their tables and figures into ``--out``.
 """
 
 from __future__ import annotations
 
-import contextlib
-import io
 import json
-import sys
 import time
 from pathlib import Path
 
+from coop_sa.cli.reproduce import format_uav, parse_range
+from coop_sa.cli.reproduce_angry_birds import format_angry_birds, games_per_cell
 from coop_sa.errors import ParameterError
 from coop_sa.play import registry
 from coop_sa.recording.recorder import DEFAULT_DIR
@@ -62,17 +63,33 @@ def _simple_section() -> tuple[str, dict]:
     return "\n".join(lines), result["rows"]
 
 
-def _run_sub(argv: list[str]) -> tuple[int, str]:
-    """Run a coop-sa subcommand in this process; return its status and what it printed."""
-    from coop_sa.cli import main
+def _uav(args, out: Path) -> str:
+    """``reproduce uav`` into ``out`` with ``reproduce all``'s options; what it prints."""
+    experiment = registry.resolve("experiments", "uav")
+    result = experiment.run(out, n_f=parse_range(args.uav_nf) if args.uav_nf else None,
+                            runs=args.uav_runs or None, quick=args.quick,
+                            workers=args.workers, progress=not args.no_progress,
+                            record=None if args.no_record else args.record,
+                            record_default=False, wait_lock=False, allow_other_code=False)
+    return format_uav(experiment, result)
 
-    buf = io.StringIO()
-    with contextlib.redirect_stdout(buf):
-        status = main(argv)
-    text = buf.getvalue()
-    sys.stdout.write(text)
-    sys.stdout.flush()
-    return status, text
+
+def _angry_birds(args, out: Path) -> str:
+    """``reproduce angry-birds`` into ``out`` with ``reproduce all``'s options; what it
+    prints."""
+    experiment = registry.resolve("experiments", "angry-birds")
+    games = games_per_cell(experiment, args.ab_games or None, args.quick)
+    summary = experiment.run_experiment(out, games=games, workers=args.workers,
+                                        record=None if args.no_record else args.record,
+                                        progress=not args.no_progress)
+    return format_angry_birds(experiment, summary, out)
+
+
+# name -> (folder under --out, its figures, the report's section title, run and format it)
+EXPERIMENTS = {
+    "uav": ("uav", ["figure6.png"], "UAV surveillance (paper 5.1, Figure 6)", _uav),
+    "angry-birds": ("angry-birds", ["figure7.png", "figure8.png"],
+                    "Angry Birds (paper 5.2, Figures 7-8)", _angry_birds)}
 
 
 def run(args) -> int:
@@ -80,30 +97,18 @@ def run(args) -> int:
         raise ParameterError(f"--workers must be >= 1, got {args.workers}")
     out = args.out or Path(f"{DEFAULT_OUT}-quick" if args.quick else DEFAULT_OUT)
     out.mkdir(parents=True, exist_ok=True)
-    common = (["--quick"] if args.quick else []) + (
-        ["--workers", str(args.workers)] if args.workers else []) + (
-        ["--no-progress"] if args.no_progress else []) + (
-        ["--no-record"] if args.no_record else ["--record", str(args.record)])
     start = time.perf_counter()
     print("== simple k-task example", flush=True)
     simple_md, simple = _simple_section()
     print(simple_md)
     sections = [simple_md]
     timings = {"simple": time.perf_counter() - start}
-    for name, folder, figures, title in (
-            ("uav", "uav", ["figure6.png"], "UAV surveillance (paper 5.1, Figure 6)"),
-            ("angry-birds", "angry-birds", ["figure7.png", "figure8.png"],
-             "Angry Birds (paper 5.2, Figures 7-8)")):
+    for name, (folder, figures, title, experiment) in EXPERIMENTS.items():
         print(f"== reproduce {name}", flush=True)
         t = time.perf_counter()
-        extra = {"uav": (["--runs", str(args.uav_runs)] if args.uav_runs else [])
-                 + (["--nf", args.uav_nf] if args.uav_nf else []),
-                 "angry-birds": ["--games", str(args.ab_games)] if args.ab_games else []}[name]
-        status, text = _run_sub(["reproduce", name, "--out", str(out / folder), *common,
-                                 *extra])
+        text = experiment(args, out / folder)
+        print(text, flush=True)
         timings[name] = time.perf_counter() - t
-        if status != 0:
-            return status
         body = [f"## {title}", "", f"`coop-sa reproduce {name}{' --quick' if args.quick else ''}`"
                 f" ({timings[name]:.0f} s); tables and data in `{folder}/`.", "", "```",
                 text.rstrip(), "```", ""]

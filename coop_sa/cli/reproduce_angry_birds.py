@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from coop_sa.cli.lazy import level_set_option
 from coop_sa.errors import ParameterError
 from coop_sa.play import registry
 from coop_sa.recording.recorder import DEFAULT_DIR as DEFAULT_LOG_DIR
@@ -42,10 +43,7 @@ def add_parser(exp, name: str) -> None:
     p.add_argument("--no-record", action="store_true",
                    help="do not record the evaluation games (the solo games are still "
                         "recorded, under OUT/logs: the model is estimated from them)")
-    # levels.LEVEL_SETS, spelt out: importing it would load the game into every command
-    p.add_argument("--level-set", choices=["easy", "competition"], default="competition",
-                   help="shipped level set played (default competition: Science-Birds-style "
-                        "buildings; easy: the 12 small levels)")
+    level_set_option(p, "experiments", "shipped level set played")
     p.add_argument("--no-progress", action="store_true", help="no progress bars")
     p.set_defaults(func=run)
 
@@ -54,26 +52,40 @@ def run(args) -> int:
     experiment = registry.resolve("experiments", "angry-birds")
     if args.workers is not None and args.workers < 1:
         raise ParameterError(f"--workers must be >= 1, got {args.workers}")
-    games = args.games if args.games is not None else (
-        experiment.QUICK_GAMES if args.quick else experiment.DEFAULT_GAMES)
-    if games < 2:
-        raise ParameterError(f"--games must be >= 2 (a CI needs two games), got {games}")
-    default_set = args.level_set == experiment.DEFAULT_LEVEL_SET
-    name = "angry-birds" + ("" if default_set else f"-{args.level_set}")
+    games = games_per_cell(experiment, args.games, args.quick)
+    level_set = str(args.level_set)
+    default_set = level_set == experiment.DEFAULT_LEVEL_SET
+    name = "angry-birds" + ("" if default_set else f"-{level_set}")
     out = args.out or DEFAULT_OUT / (name + ("-quick" if args.quick else ""))
     summary = experiment.run_experiment(out, games=games, workers=args.workers,
                                         record=None if args.no_record else args.record,
-                                        progress=not args.no_progress,
-                                        level_set=args.level_set)
-    print(f"level set: {summary['level_set']} ({games} games per cell)")
-    print(experiment.format_report(summary["rows"], summary["comparisons"]))
-    print("\nwhat the estimated model predicts (50/50 prior):")
-    print(summary["analysis"])
-    print("paper (for comparison only): "
-          + ", ".join(f"{k} {v}" for k, v in experiment.PAPER.items()))
-    sec = summary["seconds"]
-    print(f"wall {sec['total']:.1f} s (solo games {sec['solo']:.1f} s, model "
-          f"{sec['model']:.1f} s, evaluation {sec['evaluation']:.1f} s)")
-    print(f"wrote {out}/figures.csv, comparisons.csv, results.json, figure7.png, figure8.png, "
-          f"angry_birds_model.toml, angry_birds_estimate.json; logs in {summary['logs']}")
+                                        progress=not args.no_progress, level_set=level_set)
+    print(format_angry_birds(experiment, summary, out))
     return 0
+
+
+def games_per_cell(experiment, games: int | None, quick: bool) -> int:
+    """``--games``, else the experiment's default (``--quick``: its quick one); at least 2."""
+    games = games if games is not None else (
+        experiment.QUICK_GAMES if quick else experiment.DEFAULT_GAMES)
+    if games < 2:
+        raise ParameterError(f"--games must be >= 2 (a CI needs two games), got {games}")
+    return games
+
+
+def format_angry_birds(experiment, summary: dict, out: Path) -> str:
+    """What ``reproduce angry-birds`` prints (and ``reproduce all`` reports) of the
+    experiment's ``run_experiment`` summary: the Figure 7-8 table, the model's predictions,
+    the paper's figures, the timing and the files written."""
+    sec = summary["seconds"]
+    return "\n".join([
+        f"level set: {summary['level_set']} ({summary['games']} games per cell)",
+        experiment.format_report(summary["rows"], summary["comparisons"]),
+        "\nwhat the estimated model predicts (50/50 prior):",
+        summary["analysis"],
+        "paper (for comparison only): "
+        + ", ".join(f"{k} {v}" for k, v in experiment.PAPER.items()),
+        f"wall {sec['total']:.1f} s (solo games {sec['solo']:.1f} s, model "
+        f"{sec['model']:.1f} s, evaluation {sec['evaluation']:.1f} s)",
+        f"wrote {out}/figures.csv, comparisons.csv, results.json, figure7.png, figure8.png, "
+        f"angry_birds_model.toml, angry_birds_estimate.json; logs in {summary['logs']}"])

@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import sys
 
+from coop_sa.cli.lazy import level_set_option
 from coop_sa.errors import ParameterError
 from coop_sa.limits import seed_argument
 from coop_sa.play import registry
@@ -33,9 +34,7 @@ def register(sub) -> None:
                    help="weights file (default: the shipped operators/angry_birds_learned.pt)")
     p.add_argument("--data", default=None, metavar="FILE.npz",
                    help="collected shots: reused if FILE exists, else written after collecting")
-    # levels.LEVEL_SETS, spelt out: importing it would load the game into every command
-    p.add_argument("--level-set", choices=["easy", "competition"], default="competition",
-                   help="style of the generated training levels (default competition)")
+    level_set_option(p, "trainers", "style of the generated training levels")
     p.add_argument("--json", action="store_true", help="print the training summary as JSON")
     p.set_defaults(func=run)
 
@@ -53,7 +52,7 @@ def run(args) -> int:
     out = args.out or trainer.WEIGHTS
     meta = trainer.train(levels=args.levels, seed=args.seed, per_state=args.per_state,
                  epochs=args.epochs, hidden=args.hidden, lr=args.lr, out=out,
-                 progress=progress, data=args.data, style=args.level_set)
+                 progress=progress, data=args.data, style=str(args.level_set))
     if sys.stderr.isatty():
         print(file=sys.stderr)
     if args.json:

@@ -23,7 +23,8 @@ import numpy as np
 from gymnasium import spaces
 
 from coop_sa.errors import ParameterError
-from coop_sa.play.episode import ARBITER, identity_options, policy_rngs
+from coop_sa.play.episode import ARBITER, policy_rngs
+from coop_sa.play.players import draw_players
 
 
 def arbiter_box(env: Any) -> spaces.Box:
@@ -119,16 +120,10 @@ class ArbiterEnv(gymnasium.Env):
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         super().reset(seed=seed)
         self.episode_seed = int(self.np_random.integers(2 ** 31 - 1))
-        players = {}
-        for agent in self.agents[1:]:
-            pool = self.pools[agent]
-            k = int(self.np_random.integers(len(pool))) if len(pool) > 1 else 0
-            self.operators[agent] = pool[k]
-            players[agent] = self.names[agent][k]
-        game_options = {"players": players, **(options or {})}
-        for key, value in identity_options(self.operators, players).items():
-            game_options.setdefault(key, value)     # the caller's options win
-        self.game.reset(seed=self.episode_seed, options=game_options)
+        lineup = draw_players({a: self.pools[a] for a in self.agents[1:]}, self.names,
+                              self.np_random)
+        self.operators, players = dict(lineup.operators), lineup.players
+        self.game.reset(seed=self.episode_seed, options=lineup.options(options))
         rngs = policy_rngs(self.episode_seed, self.agents)
         for agent in self.agents[1:]:
             self.operators[agent].reset(rngs[agent])

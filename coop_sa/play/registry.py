@@ -15,6 +15,7 @@ import copy
 import functools
 import importlib
 import inspect
+import re
 from importlib.metadata import EntryPoint, entry_points
 from typing import Any
 
@@ -95,10 +96,18 @@ def resolve(group: str, name: str) -> Any:
 
 
 def describe(group: str, name: str) -> str:
-    """The first line of the docstring of what ``name`` stands for (for ``coop-sa list``)."""
+    """The one-line description of what ``name`` stands for (for ``coop-sa list``): the first
+    sentence of its own docstring (not one a class inherits), else of its module's; a game's
+    module's first (a game's module is the game; its factory is often a one-line wrapper)."""
     obj = resolve(group, name)
-    doc = inspect.getdoc(obj) or ""
-    return doc.strip().split("\n")[0] if doc else ""
+    docs = [getattr(obj, "__doc__", None), getattr(inspect.getmodule(obj), "__doc__", None)]
+    for doc in reversed(docs) if group == "games" else docs:
+        if isinstance(doc, str) and doc.strip():
+            first = " ".join(inspect.cleandoc(doc).split("\n\n")[0].split())
+            # a sentence ends at . ! ? before a capital ("et al. 2014" and "e.g. x" go on)
+            end = re.match(r"(.+?[.!?])(?=\s+[A-Z]|$)", first)
+            return end.group(1) if end else first
+    return ""
 
 
 # What an object of each group must have (see coop_sa.play.agents and coop_sa.play.episode).

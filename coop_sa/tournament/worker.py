@@ -22,6 +22,7 @@ from coop_sa.errors import CoopSAError, PluginError, raised_at
 from coop_sa.play import registry
 from coop_sa.play.agents import Arbiter
 from coop_sa.play.episode import ARBITER
+from coop_sa.play.metric import episode_metric
 from coop_sa.recording.recorder import EpisodeRecorder, run_recorded
 from coop_sa.tournament.config import PlayerSpec, TournamentConfig, load_config
 from coop_sa.tournament.files import FileBundle
@@ -182,7 +183,7 @@ class Worker:
         try:
             result = run_recorded(self.recorder, env, arbiter, operators, seed,
                                   meta={"cell": cell, "arbiter_label": label})
-            metric = self._metric(result)
+            metric = episode_metric(result, self.config.metric, self.config.game)
         except CoopSAError as exc:
             raise _where(exc, place) from None
         except Exception as exc:  # a bug in a game, operator or arbiter: say where
@@ -193,20 +194,6 @@ class Worker:
                 "rounds": result.n_rounds, "info": result.info,
                 "plan_seconds": arbiter.seconds,
                 "sim_seconds": max(wall - arbiter.seconds, 0.0), "node": self.node}
-
-    def _metric(self, result) -> float:
-        metric = self.config.metric
-        if metric == "return":
-            return float(result.total_reward)
-        if metric not in result.info:
-            raise PluginError(f"metric {metric!r} is not a key of game {self.config.game!r}'s "
-                              f"episode_info() (keys: {sorted(result.info)}) nor 'return'")
-        value = result.info[metric]
-        try:
-            return float(value)
-        except (TypeError, ValueError):
-            raise PluginError(f"metric {metric!r} of game {self.config.game!r} is not a "
-                              f"number: {value!r}") from None
 
 
 # The process backend: one Worker per spawned process, made by the pool's initializer.

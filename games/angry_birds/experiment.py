@@ -3,8 +3,9 @@
 (a) ``record_solo``: N games of each player alone (known as ``known_0`` under always-known;
     random and greedy as ``unknown_0`` under always-unknown), recorded to MCAP;
 (b) ``estimate_model``: the profile MCs over (birds left, pigs left) estimated from those
-    logs (``coop_sa.estimation.counts``; known: one profile; unknown: hidden profiles random and
-    greedy, prior 0.5/0.5), written as a model spec (TOML) and a counts/intervals JSON;
+    logs by the pipeline ``coop-sa replay --estimate`` uses (``coop_sa.estimation.pipeline``;
+    known: one profile; unknown: hidden profiles random and greedy, prior 0.5/0.5), written
+    as a model spec (TOML) and its counts/intervals JSON report;
 (c) ``build_models``: what the estimated model predicts (``planners.analysis``: exact SA-MOMDP,
     merged-MDP policy, oracle, each player alone);
 (d) ``evaluate``: N games per unknown identity under MOMDP-POMCP, MDP-VI, the exact MOMDP
@@ -31,17 +32,15 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from scipy import stats
 
 from coop_sa.errors import ParameterError
-from coop_sa.estimation.counts import Estimate
-from coop_sa.estimation.estimate import estimate_episodes
+from coop_sa.estimation import pipeline
 from coop_sa.formalism.operator_model import OperatorModel
 from coop_sa.formalism.sa_system import SASystem
-from coop_sa.formalism.spec import dumps_spec
 from coop_sa.play import registry
 from coop_sa.recording.recorder import DEFAULT_DIR
-from games.angry_birds.levels import check_level_set
+from coop_sa.stats import mean_se_ci, paired_p_value
+from games.angry_birds import levels
 from planners.analysis import format_analysis
 
 BIRDS, PIGS = 5, 6
@@ -54,7 +53,9 @@ MIX = "mixed"
 SA_ARBITERS = ("momdp", "mdp", "exact", "oracle")
 ALONE = ("known", "unknown")
 PAPER = {"known": 3.73, "unknown": 3.86, "mdp": 4.32, "momdp": 4.51}
-DEFAULT_LEVEL_SET = "competition"   # the reproduction's; the game's own default is easy
+# the sets `coop-sa reproduce angry-birds --level-set` offers (read through the registry)
+# and its default; the game's own default is levels.DEFAULT_LEVEL_SET
+LEVEL_SETS, DEFAULT_LEVEL_SET = levels.LEVEL_SETS, levels.EXPERIMENT_LEVEL_SET
 
 
 def label(birds: int, pigs: int) -> str:
@@ -152,90 +153,44 @@ def record_solo(out: Path, logs: Path, games: int, workers: int | None,
 
 
 def solo_episodes(logs: Path, games: int) -> list:
-    """The complete solo episodes in ``logs`` (one per tournament, cell, arbiter and seed: a
-    resumed or repeated run's duplicates are dropped), for seeds the config asks for."""
+    """The complete solo episodes in ``logs`` for the seeds the config asks for (a resumed or
+    repeated run's copies of an episode are dropped by the estimation pipeline)."""
     from coop_sa.recording.reader import read_logs
 
     seeds = range(SOLO_SEED, SOLO_SEED + games)
-    seen, out = set(), []
     paths = [p for p in (logs / "solo-known", logs / "solo-unknown") if p.exists()]
     if not paths:
         raise ParameterError(f"no solo recordings under {logs}/solo-*; they are needed to "
                              "estimate the model (delete the solo-*.jsonl stores to replay)")
-    for ep in sorted(read_logs(paths), key=lambda e: e.path):
-        meta = ep.header.get("meta", {})
-        key = (meta.get("tournament"), json.dumps(meta.get("cell"), sort_keys=True),
-               meta.get("arbiter_label"), ep.header.get("seed"))
-        if ep.complete and ep.header.get("seed") in seeds and key not in seen:
-            seen.add(key)
-            out.append(ep)
-    return out
+    return [ep for ep in sorted(read_logs(paths), key=lambda e: e.path)
+            if ep.complete and ep.header.get("seed") in seeds]
 
 
 # (b) estimation -------------------------------------------------------------------------
-def _posterior_rows(counts: np.ndarray, support: np.ndarray, prior: float) -> np.ndarray:
-    a = counts + np.where(support, prior, 0.0)
-    tot = a.sum(axis=1, keepdims=True)
-    return np.divide(a, tot, out=np.zeros_like(a), where=tot > 0)
+HEADER = ("Angry Birds SA system estimated from recorded solo games "
+          "(coop-sa reproduce angry-birds).\nStates b<birds>p<pigs>; reward = pigs killed.")
 
 
-def estimate_model(episodes: list, prior: float = PRIOR) -> tuple[SASystem, Estimate, dict]:
-    """(b) The SA system with the estimated chains, the Estimate, and which rows had no data
-    (``fallback``). A row with data is the Dirichlet posterior mean of its own counts; a row
-    (operator, profile, state) without data takes the posterior of that operator's pooled
-    profiles, else of every operator pooled, else "no pig killed"."""
-    est = estimate_episodes(episodes, prior=prior)
-    expected = {("known", "known")} | {("unknown", i) for i in IDENTITIES}
-    missing = sorted(expected - set(est.chains))
-    if missing:
-        raise ParameterError(f"the solo logs have no transitions of {missing}")
+def estimate_model(episodes: list, prior: float = PRIOR) -> pipeline.EstimatedModel:
+    """(b) The SA system with the estimated chains (``coop_sa.estimation.pipeline``, into
+    ``template_system()``). A row with data is the Dirichlet posterior mean of its own counts;
+    a reachable row (operator, profile, state) without data takes the posterior of that
+    operator's pooled profiles, else of every operator pooled, else "no pig killed"
+    (``fallback``: which rows, and from what)."""
     template = template_system()
-    tst = list(template.env_states)
-    pos = [tst.index(s) for s in est.states]
-    n = len(tst)
-
-    def full(m: np.ndarray) -> np.ndarray:
-        out = np.zeros((n, n))
-        out[np.ix_(pos, pos)] = m
-        return out
-
-    support = full(next(iter(est.chains.values())).support.astype(float)) > 0
     start = template.env_states[template.initial_env]
     # states with every bird left other than the start can never be reached
-    reachable = [not (s.startswith(f"b{BIRDS}p") and s != start) for s in tst]
-    counts = {k: full(c.counts) for k, c in est.chains.items()}
-    pooled_all = sum(counts.values())
-    fallback: dict[str, list[str]] = {}
-    for op in template.operators:
-        pooled_op = sum(counts[(op.name, p)] for p in op.profiles)
-        for j, prof in enumerate(op.profiles):
-            own = counts[(op.name, prof)]
-            for s in range(n):
-                if template.terminal[s] or own[s].sum() > 0 or not reachable[s]:
-                    continue
-                for source, pool in (("operator", pooled_op), ("all", pooled_all)):
-                    if pool[s].sum() > 0:
-                        op.performance[j, s] = _posterior_rows(pool[s:s + 1],
-                                                               support[s:s + 1], prior)[0]
-                        fallback.setdefault(f"{op.name}/{prof}", []).append(
-                            f"{tst[s]} <- {source}")
-                        break
-                else:
-                    fallback.setdefault(f"{op.name}/{prof}", []).append(f"{tst[s]} <- miss")
-    system = est.to_system(template=template)
-    system.name = "angry-birds-estimated"
-    return system, est, fallback
-
-
-def write_model(system: SASystem, est: Estimate, fallback: dict, out: Path) -> tuple[Path, Path]:
-    spec_path, json_path = out / "angry_birds_model.toml", out / "angry_birds_estimate.json"
-    header = ("Angry Birds SA system estimated from recorded solo games "
-              "(coop-sa reproduce angry-birds).\nStates b<birds>p<pigs>; reward = pigs killed.")
-    spec_path.write_text(dumps_spec(system, header=header), encoding="utf-8")
-    doc = est.to_json()
-    doc["fallback_rows"] = fallback
-    json_path.write_text(json.dumps(doc, indent=1) + "\n", encoding="utf-8")
-    return spec_path, json_path
+    reachable = [s for s in template.env_states
+                 if not (s.startswith(f"b{BIRDS}p") and s != start)]
+    model = pipeline.estimate_model(episodes, pipeline.EstimateOptions(
+        prior=prior, template=template,
+        fallback=pipeline.Fallback(states=reachable, kept="miss"),
+        name="angry-birds-estimated", header=HEADER))
+    expected = {("known", "known")} | {("unknown", i) for i in IDENTITIES}
+    missing = sorted(expected - set(model.estimate.chains))
+    if missing:
+        raise ParameterError(f"the solo logs have no transitions of {missing}")
+    return model
 
 
 def build_models(system: SASystem) -> dict[str, Any]:
@@ -293,14 +248,6 @@ def evaluate(spec: Path, out: Path, games: int, workers: int | None,
 
 
 # (e) tables and figures ------------------------------------------------------------------
-def _ci(values: np.ndarray) -> dict[str, float]:
-    n = len(values)
-    mean = float(np.mean(values)) if n else math.nan
-    se = float(np.std(values, ddof=1) / math.sqrt(n)) if n > 1 else math.nan
-    half = float(stats.t.ppf(0.975, n - 1) * se) if n > 1 else math.nan
-    return {"n": n, "mean": mean, "se": se, "ci95": half, "lo": mean - half, "hi": mean + half}
-
-
 def _by_seed(records: list[dict]) -> dict[tuple[str, str], dict[int, float]]:
     out: dict[tuple[str, str], dict[int, float]] = {}
     for r in records:
@@ -330,7 +277,7 @@ def figure_tables(records: list[dict], arbiters: list[str]) -> tuple[list[dict],
             vals = _series(table, arb, ident)
             if vals:
                 rows.append({"unknown": ident, "arbiter": arb,
-                             **_ci(np.array(list(vals.values())))})
+                             **mean_se_ci(list(vals.values()))})
     pairs = [("momdp", "mdp")] + [(a, b) for a in SA_ARBITERS for b in ALONE]
     pairs += [("oracle", "momdp"), ("exact", "momdp"), ("oracle", "exact")]
     comps = []
@@ -342,12 +289,11 @@ def figure_tables(records: list[dict], arbiters: list[str]) -> tuple[list[dict],
             seeds = sorted(set(va) & set(vb))
             if len(seeds) < 2:
                 continue
-            d = np.array([va[s] - vb[s] for s in seeds])
-            c = _ci(d)
-            p = (float(stats.ttest_1samp(d, 0.0).pvalue) if np.std(d) > 0 else math.nan)
+            d = [va[s] - vb[s] for s in seeds]
+            c = mean_se_ci(d)
             comps.append({"unknown": ident, "a": a, "b": b, "n": c["n"], "diff": c["mean"],
                           "se": c["se"], "ci95": c["ci95"], "lo": c["lo"], "hi": c["hi"],
-                          "p_value": p,
+                          "p_value": paired_p_value(d),
                           "significant": bool(math.isfinite(c["ci95"])
                                               and (c["lo"] > 0 or c["hi"] < 0))})
     return rows, comps
@@ -466,17 +412,17 @@ def run_experiment(out: Path, games: int = DEFAULT_GAMES, workers: int | None = 
     """
     if games < 2:
         raise ParameterError(f"games must be >= 2 (a CI needs two), got {games}")
-    check_level_set(level_set, ParameterError)
+    levels.check_level_set(level_set, ParameterError)
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     logs = (Path(record) if record is not None else out / "logs") / f"reproduce-{out.name}"
     t0 = time.perf_counter()
     record_solo(out, logs, games, workers, progress, level_set)
     t_solo = time.perf_counter() - t0
-    episodes = solo_episodes(logs, games)
-    system, est, fallback = estimate_model(episodes)
-    spec_path, est_path = write_model(system, est, fallback, out)
-    models = build_models(system)
+    model = estimate_model(solo_episodes(logs, games))
+    spec_path, est_path = out / "angry_birds_model.toml", out / "angry_birds_estimate.json"
+    model.write(spec_path, est_path)
+    models = build_models(model.system)
     t_model = time.perf_counter() - t0 - t_solo
     config, records = evaluate(spec_path, out, games, workers,
                                logs / "evaluation" if record is not None else None, progress,
@@ -489,12 +435,12 @@ def run_experiment(out: Path, games: int = DEFAULT_GAMES, workers: int | None = 
     fig7, fig8 = plot_figures(rows, out, games)
     beliefs = belief_summary(logs / "evaluation") if record is not None else {}
     solo_games = Counter(ep.header["meta"]["arbiter_label"] + "/" + str(
-        ep.header["meta"]["cell"].get("unknown_identity", "known")) for ep in episodes)
+        ep.header["meta"]["cell"].get("unknown_identity", "known")) for ep in model.episodes)
     summary = {"games": games, "level_set": level_set, "arbiters": arbiters, "rows": rows,
                "comparisons": comps, "analysis": format_analysis(models["analysis"]),
                "predicted": {k: v for k, v in models["predicted"].items()},
                "paper": PAPER, "solo_games": dict(solo_games),
-               "belief_on_true_identity": beliefs, "fallback_rows": fallback,
+               "belief_on_true_identity": beliefs, "fallback_rows": model.fallback,
                "model": str(spec_path), "estimate": str(est_path),
                "figures": [str(fig7), str(fig8)], "logs": str(logs),
                "seconds": {"solo": t_solo, "model": t_model, "evaluation": t_eval,

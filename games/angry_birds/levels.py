@@ -234,10 +234,15 @@ def dumps_level(level: Level) -> str:
 
 
 LEVEL_DIR = Path(__file__).parent / "levels"
-# The shipped level sets, one folder each under LEVEL_DIR: "easy" (12 small levels, the
-# game's default) and "competition" (Science-Birds-style buildings, the reproduction's).
+# The shipped level sets, one folder each under LEVEL_DIR: "easy" (12 small levels) and
+# "competition" (Science-Birds-style buildings). The game (env(), `coop-sa play`) plays the
+# easy set unless told otherwise (quick games); the paper's experiment (`coop-sa reproduce
+# angry-birds`), the learned player's training (`coop-sa train angry-birds`) and the speed
+# benchmark default to the competition set. Every command chooses with `--level-set` (or
+# the game argument level_set); these two names are the only place the defaults are set.
 LEVEL_SETS = ("easy", "competition")
 DEFAULT_LEVEL_SET = "easy"
+EXPERIMENT_LEVEL_SET = "competition"
 
 
 def check_level_set(name: str, error: type[CoopSAError] = LevelError,

@@ -43,8 +43,9 @@ def env(**kwargs) -> AECEnv:
 
 
 class raw_env(Windowed, AECEnv):
+    # "metric": what `coop-sa play` reports (a key of episode_info(); the paper's petrol)
     metadata = {"render_modes": ["ansi", "rgb_array", "human"], "name": "uav_v0",
-                "is_parallelizable": False, "render_fps": 30}
+                "is_parallelizable": False, "render_fps": 30, "metric": "petrol"}
     title = "UAV surveillance"
 
     def __init__(self, render_mode: str | None = None, fps: int | None = None, **params):
