@@ -8,7 +8,7 @@ import json
 import pytest
 
 from coop_sa.cli import main
-from coop_sa.cli.reproduce import parse_range
+from coop_sa.cli.reproduce_uav import parse_range
 from coop_sa.errors import ParameterError
 
 

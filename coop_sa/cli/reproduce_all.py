@@ -13,8 +13,8 @@ import json
 import time
 from pathlib import Path
 
-from coop_sa.cli.reproduce import format_uav, parse_range
 from coop_sa.cli.reproduce_angry_birds import format_angry_birds, games_per_cell
+from coop_sa.cli.reproduce_uav import format_uav, parse_range
 from coop_sa.errors import ParameterError
 from coop_sa.play import registry
 from coop_sa.recording.recorder import DEFAULT_DIR
