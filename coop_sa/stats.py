@@ -46,13 +46,6 @@ def paired_p_value(diffs) -> float:
     return float(stats.ttest_1samp(diffs, 0.0).pvalue)
 
 
-def paired_difference(a, b) -> tuple[float, float, float]:
-    """The mean of ``a - b`` over pairs (same seeds), its t 95% half-width and p-value."""
-    diffs = np.asarray(a, dtype=np.float64) - np.asarray(b, dtype=np.float64)
-    mean, _, half = mean_ci(diffs)
-    return mean, half, paired_p_value(diffs)
-
-
 def mean_text(mean: float, half: float, n: int, what: str = "game", fmt: str = ".3f",
               half_fmt: str | None = None) -> str:
     """``3.450 ± 0.635``; below two values ``4.000 (no interval: 1 game)``: one value has no

@@ -15,7 +15,7 @@ from scipy import stats
 from coop_sa.cli import main
 from coop_sa.errors import ParameterError
 from coop_sa.estimation.counts import count_transitions
-from coop_sa.estimation.estimate import estimate, estimate_episodes
+from coop_sa.estimation.estimate import estimate
 from coop_sa.formalism.operator_model import OperatorModel
 from coop_sa.formalism.sa_system import SASystem
 from coop_sa.formalism.spec import dumps_spec, load_spec
@@ -75,7 +75,7 @@ def _truth_on(states) -> dict:
 
 
 def test_estimates_converge(episodes):
-    est = estimate_episodes(episodes, prior=0.5)
+    est = estimate(count_transitions(episodes), prior=0.5)
     assert set(est.chains) == set(TRUTH)
     assert est.terminal.tolist() == [s == "T" for s in est.states]
     truth = _truth_on(est.states)
@@ -99,7 +99,7 @@ def test_estimates_converge(episodes):
 
 def test_true_zeros_are_structural(episodes):
     """Transitions no operator can make get probability 0 under the observed support."""
-    est = estimate_episodes(episodes)
+    est = estimate(count_transitions(episodes))
     i, j = est.states.index("A"), est.states.index("T")
     for ch in est.chains.values():
         assert not ch.support[i, j] and ch.mean[i, j] == 0 and ch.upper[i, j] == 0
@@ -123,7 +123,7 @@ def test_intervals_cover_at_about_nominal_rate(episodes):
     the nominal 0.95."""
     observed, expected = [], []
     for g in range(50):
-        est = estimate_episodes(episodes[g * 60:(g + 1) * 60], prior=0.5)
+        est = estimate(count_transitions(episodes[g * 60:(g + 1) * 60]), prior=0.5)
         truth = _truth_on(est.states)
         hit = total = 0
         exp = 0.0
@@ -176,7 +176,7 @@ def test_interval_exact_coverage_against_binomial():
 
 
 def test_spec_round_trip_and_template(episodes, tmp_path):
-    est = estimate_episodes(episodes[:500])
+    est = estimate(count_transitions(episodes[:500]))
     system = est.to_system(name="est")
     again = load_spec_text(dumps_spec(system), tmp_path)
     assert [op.name for op in again.operators] == ["alpha", "beta"]

@@ -37,3 +37,21 @@ def test_quick_start_commands_run(tmp_path):
         if ">" in cmd:
             (tmp_path / cmd.split(">", 1)[1].strip()).write_text(proc.stdout)
         assert proc.stdout.strip()
+
+
+def test_command_line_examples_print_what_the_readme_shows(tmp_path):
+    """Each ```bash example of the Command line section runs, and the indented lines the
+    README shows after it ("prints, among the others,") are in its output, as written."""
+    section = README.split("## Command line", 1)[1].split("\n## ", 1)[0]
+    examples = re.findall(r"```bash\n([^`]*?)```\n\nprints, among the others,\n\n"
+                          r"((?:    [^\n]*\n)+)", section)
+    assert examples
+    exe = [sys.executable, "-m", "coop_sa.cli"]
+    for command, shown in examples:
+        proc = subprocess.run(exe + shlex.split(command)[1:], capture_output=True, text=True,
+                              cwd=tmp_path)
+        assert proc.returncode == 0, (command, proc.stderr)
+        lines = proc.stdout.splitlines()
+        for line in shown.splitlines():
+            if line.strip() != "...":
+                assert line[4:] in lines, (command, line)

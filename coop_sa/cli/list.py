@@ -77,7 +77,7 @@ def run(args) -> int:
         if k:
             print()
         names = registry.names(group)
-        print(f"{group} ({len(names)}):")
+        print(f"{group}:")
         width = max(map(len, names), default=0)
         for name in names:
             description, opts = entry(group, name)

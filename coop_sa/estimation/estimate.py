@@ -1,9 +1,8 @@
-"""Estimate an SA system from recorded episodes: counts where profiles are labelled, EM where
-they are hidden (``coop_sa.estimation.latent``)."""
+"""Estimate an SA system from transition counts: posterior means where profiles are labelled,
+EM where they are hidden (``coop_sa.estimation.latent``). From episodes to a spec and its
+report: ``coop_sa.estimation.pipeline.estimate_model``."""
 
 from __future__ import annotations
-
-from collections.abc import Sequence
 
 from coop_sa.errors import ParameterError
 from coop_sa.estimation.counts import (
@@ -11,11 +10,9 @@ from coop_sa.estimation.counts import (
     DEFAULT_PRIOR,
     Estimate,
     TransitionCounts,
-    count_transitions,
     estimate_counts,
 )
 from coop_sa.estimation.latent import estimate_latent
-from coop_sa.recording.reader import EpisodeLog
 
 
 def estimate(counts: TransitionCounts, prior: float = DEFAULT_PRIOR,
@@ -32,11 +29,3 @@ def estimate(counts: TransitionCounts, prior: float = DEFAULT_PRIOR,
                                  f"are {sorted(est.operators())}")
         estimate_latent(est, counts, op, labels, mask, **(em or {}))
     return est
-
-
-def estimate_episodes(episodes: Sequence[EpisodeLog], prior: float = DEFAULT_PRIOR,
-                      level: float = DEFAULT_LEVEL, support: str = "observed",
-                      include_incomplete: bool = False) -> Estimate:
-    """``estimate(count_transitions(episodes))`` in one call."""
-    return estimate(count_transitions(episodes, include_incomplete), prior=prior, level=level,
-                    support=support)
