@@ -225,16 +225,7 @@ def run(args) -> int:
             key = ",".join(f"{a}={players[a]}" for a in agents[1:])
             by_identity.setdefault(key, []).append(values[-1])
     except SessionAborted:
-        env.close()
-        where = "not recorded (--no-record)"
-        if recorder is not None:
-            kept = recorder.episodes_written > len(totals)   # else it quit at a reset
-            recorder.close()
-            where = (f"recorded as aborted in {recorder.last_path}" if kept else
-                     "had not started (nothing to record)")
-        print(f"coop-sa: the window was closed: episode {len(totals)} (seed "
-              f"{args.seed + len(totals)}) {where}; {len(totals)} finished before it")
-        return 0
+        return _aborted(args, env, recorder, len(totals))
     env.close()
     if recorder is not None:
         recorder.close()
@@ -247,6 +238,20 @@ def run(args) -> int:
         _print_summary(args, summary, choices, infos)
         if film is not None:
             print(f"wrote {args.render} ({len(film.frames)} frames)")
+    return 0
+
+
+def _aborted(args, env, recorder, finished: int) -> int:
+    """The person closed the window: say where the episode in flight went; exit 0."""
+    env.close()
+    where = "not recorded (--no-record)"
+    if recorder is not None:
+        kept = recorder.episodes_written > finished   # else it quit at a reset
+        recorder.close()
+        where = (f"recorded as aborted in {recorder.last_path}" if kept else
+                 "had not started (nothing to record)")
+    print(f"coop-sa: the window was closed: episode {finished} (seed "
+          f"{args.seed + finished}) {where}; {finished} finished before it")
     return 0
 
 
