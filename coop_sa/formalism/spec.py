@@ -85,9 +85,8 @@ def _profile_rows(table: Any, profiles: list[str], where: str) -> np.ndarray:
     return mat
 
 
-def _operator(name: str, tab: dict, states: list[str], terminal: np.ndarray) -> OperatorModel:
-    where = f"operator {name!r}"
-    check_keys(tab, _OPERATOR_KEYS, where)
+def _profile_names(tab: dict, where: str) -> tuple[bool, list[str]]:
+    """The operator's ``hidden`` flag and its profile names, both checked."""
     hidden = tab.get("hidden", False)
     if not isinstance(hidden, bool):
         raise SpecError(f"{where}: 'hidden' must be true or false")
@@ -97,7 +96,11 @@ def _operator(name: str, tab: dict, states: list[str], terminal: np.ndarray) -> 
         raise SpecError(f"{where}: 'profiles' must be a non-empty list of names")
     if len(set(profiles)) != len(profiles):
         raise SpecError(f"{where}: profile names are not unique: {profiles}")
-    # initial: a profile name, or a distribution over profiles
+    return hidden, profiles
+
+
+def _initial_profile(tab: dict, profiles: list[str], hidden: bool, where: str) -> np.ndarray:
+    """``initial``: a profile name, or a distribution over profiles (a hidden one's prior)."""
     init = tab.get("initial", profiles[0] if len(profiles) == 1 else None)
     if init is None:
         raise SpecError(f"{where}: 'initial' is missing (a profile name or a distribution)")
@@ -108,11 +111,16 @@ def _operator(name: str, tab: dict, states: list[str], terminal: np.ndarray) -> 
     if isinstance(init, str):
         if init not in profiles:
             raise SpecError(f"{where}: initial profile {init!r} is not one of {profiles}")
-        initial = np.eye(len(profiles))[profiles.index(init)]
-    else:
-        initial = _row(init, profiles, f"{where}, initial belief", check_sum=False)
-        if abs(initial.sum() - 1) > ROW_TOLERANCE:
-            raise SpecError(f"{where}: initial belief sums to {float(initial.sum())!r}, not 1")
+        return np.eye(len(profiles))[profiles.index(init)]
+    initial = _row(init, profiles, f"{where}, initial belief", check_sum=False)
+    if abs(initial.sum() - 1) > ROW_TOLERANCE:
+        raise SpecError(f"{where}: initial belief sums to {float(initial.sum())!r}, not 1")
+    return initial
+
+
+def _performance(tab: dict, profiles: list[str], states: list[str], terminal: np.ndarray,
+                 where: str) -> np.ndarray:
+    """The (L, S, S) performance MCs: one row per non-terminal state for every profile."""
     perf_tab = expect_table(tab.get("performance", {}), f"{where}, performance")
     for prof in perf_tab:
         if prof not in profiles:
@@ -136,7 +144,12 @@ def _operator(name: str, tab: dict, states: list[str], terminal: np.ndarray) -> 
             if not terminal[s] and sname not in rows:
                 raise SpecError(f"{where}, profile {prof!r}: missing row for non-terminal "
                                 f"state {sname!r}")
-    # active profile dynamics: per-profile rows, optionally overridden per state
+    return perf
+
+
+def _active_dynamics(tab: dict, profiles: list[str], states: list[str],
+                     where: str) -> np.ndarray:
+    """The (S, L, L) active-profile dynamics: per-profile rows, optionally overridden per state."""
     active = np.broadcast_to(np.eye(len(profiles)),
                              (len(states), len(profiles), len(profiles))).copy()
     act_tab = dict(expect_table(tab.get("active", {}), f"{where}, active"))
@@ -152,18 +165,24 @@ def _operator(name: str, tab: dict, states: list[str], terminal: np.ndarray) -> 
         for prof in expect_table(rows, where):
             base[profiles.index(prof)] = override[profiles.index(prof)]
         active[s] = base
+    return active
+
+
+def _operator(name: str, tab: dict, states: list[str], terminal: np.ndarray) -> OperatorModel:
+    """One ``[operators.NAME]`` table as an OperatorModel, checked in the order written."""
+    where = f"operator {name!r}"
+    check_keys(tab, _OPERATOR_KEYS, where)
+    hidden, profiles = _profile_names(tab, where)
+    initial = _initial_profile(tab, profiles, hidden, where)
+    perf = _performance(tab, profiles, states, terminal, where)
+    active = _active_dynamics(tab, profiles, states, where)
     dormant = _profile_rows(tab.get("dormant", {}), profiles, f"{where}, dormant")
     return OperatorModel(name=name, profiles=tuple(profiles), performance=perf, initial=initial,
                          hidden=hidden, active_profile=active, dormant=dormant)
 
 
-def parse_spec(data: dict, source: str = "spec") -> SASystem:
-    """Build and validate an SASystem from the parsed TOML tables."""
-    check_keys(data, _TOP_KEYS, source)
-    system = expect_table(data.get("system"), f"{source}: [system]") if "system" in data else None
-    if system is None:
-        raise SpecError(f"{source}: missing [system] table")
-    check_keys(system, _SYSTEM_KEYS, f"{source}: [system]")
+def _system_states(system: dict, source: str) -> list[str]:
+    """``[system] states``: a non-empty list of unique names within the size limit."""
     states = system.get("states")
     if (not isinstance(states, list) or not states
             or not all(isinstance(s, str) for s in states)):
@@ -173,6 +192,17 @@ def parse_spec(data: dict, source: str = "spec") -> SASystem:
     if len(states) > MAX_ENV_STATES:
         raise SpecError(f"{source}: [system] {len(states)} states; the limit is "
                         f"{MAX_ENV_STATES}")
+    return states
+
+
+def _system_table(data: dict, source: str) -> tuple[dict, list[str], str, np.ndarray, float,
+                                                    int | None]:
+    """The ``[system]`` table checked: (table, states, initial, terminal, discount, horizon)."""
+    system = expect_table(data.get("system"), f"{source}: [system]") if "system" in data else None
+    if system is None:
+        raise SpecError(f"{source}: missing [system] table")
+    check_keys(system, _SYSTEM_KEYS, f"{source}: [system]")
+    states = _system_states(system, source)
     initial = system.get("initial", states[0])
     if initial not in states:
         raise SpecError(f"{source}: [system] initial state {initial!r} is not a state")
@@ -187,20 +217,23 @@ def parse_spec(data: dict, source: str = "spec") -> SASystem:
     horizon = system.get("horizon")
     if horizon is not None:
         check_integer(horizon, f"{source}: [system] horizon", 1, MAX_HORIZON, SpecError)
-    ops_tab = expect_table(data.get("operators", {}), f"{source}: [operators]")
-    if not ops_tab:
-        raise SpecError(f"{source}: no operators; add [operators.NAME] tables")
-    operators = [_operator(name, expect_table(tab, f"operator {name!r}"), states, terminal)
-                 for name, tab in ops_tab.items()]
-    rewards = expect_table(data.get("rewards", {}), f"{source}: [rewards]")
-    check_keys(rewards, _REWARD_KEYS, f"{source}: [rewards]")
+    return system, states, initial, terminal, discount, horizon
+
+
+def _enter_rewards(rewards: dict, states: list[str], source: str) -> np.ndarray:
+    """``[rewards.enter]``: the reward for entering each state."""
     enter = np.zeros(len(states))
     for sname, r in expect_table(rewards.get("enter", {}), "[rewards.enter]").items():
         if sname not in states:
             raise SpecError(f"{source}: [rewards.enter] unknown state {sname!r}")
         enter[states.index(sname)] = _number(r, f"[rewards.enter] {sname!r}")
-    names = [op.name for op in operators]
-    action = np.zeros((len(states), len(operators)))
+    return enter
+
+
+def _action_rewards(rewards: dict, states: list[str], names: list[str],
+                    source: str) -> np.ndarray:
+    """``[rewards.action.OP]``: per state (or ``"*"`` for all) the cost of picking operator OP."""
+    action = np.zeros((len(states), len(names)))
     for opname, rows in expect_table(rewards.get("action", {}), "[rewards.action]").items():
         if opname not in names:
             raise SpecError(f"{source}: [rewards.action] unknown operator {opname!r}")
@@ -212,6 +245,11 @@ def parse_spec(data: dict, source: str = "spec") -> SASystem:
                 action[states.index(sname), names.index(opname)] += value
             else:
                 raise SpecError(f"{source}: [rewards.action.{opname}] unknown state {sname!r}")
+    return action
+
+
+def _transition_rewards(rewards: dict, states: list[str], source: str) -> np.ndarray:
+    """``[rewards.transition]``: the reward of each state-to-state move."""
     move = np.zeros((len(states), len(states)))
     for sname, row in expect_table(rewards.get("transition", {}), "[rewards.transition]").items():
         if sname not in states:
@@ -222,6 +260,23 @@ def parse_spec(data: dict, source: str = "spec") -> SASystem:
                                 f"{s2!r}")
             move[states.index(sname), states.index(s2)] = _number(
                 r, f"[rewards.transition] {sname!r} -> {s2!r}")
+    return move
+
+
+def parse_spec(data: dict, source: str = "spec") -> SASystem:
+    """Build and validate an SASystem from the parsed TOML tables."""
+    check_keys(data, _TOP_KEYS, source)
+    system, states, initial, terminal, discount, horizon = _system_table(data, source)
+    ops_tab = expect_table(data.get("operators", {}), f"{source}: [operators]")
+    if not ops_tab:
+        raise SpecError(f"{source}: no operators; add [operators.NAME] tables")
+    operators = [_operator(name, expect_table(tab, f"operator {name!r}"), states, terminal)
+                 for name, tab in ops_tab.items()]
+    rewards = expect_table(data.get("rewards", {}), f"{source}: [rewards]")
+    check_keys(rewards, _REWARD_KEYS, f"{source}: [rewards]")
+    enter = _enter_rewards(rewards, states, source)
+    action = _action_rewards(rewards, states, [op.name for op in operators], source)
+    move = _transition_rewards(rewards, states, source)
     return SASystem(env_states=tuple(states), initial_env=states.index(initial),
                     operators=operators, terminal=terminal, enter_reward=enter,
                     action_reward=action, transition_reward=move, discount=discount,
@@ -270,13 +325,9 @@ def _sparse(vec: np.ndarray, names) -> dict:
     return {names[i]: float(vec[i]) for i in np.flatnonzero(vec)}
 
 
-def dumps_spec(system: SASystem, header: str | None = None) -> str:
-    """The spec of ``system`` as TOML text that ``load_spec`` reads back to the same system."""
-    st = list(system.env_states)
-    out: list[str] = []
-    if header:
-        out += [f"# {line}" for line in header.splitlines()] + [""]
-    out.append("[system]")
+def _dump_system(system: SASystem, st: list[str]) -> list[str]:
+    """The ``[system]`` table's lines."""
+    out = ["[system]"]
     out.append(f"name = {_v(system.name)}")
     out.append(f"states = {_v(st)}")
     out.append(f"initial = {_v(st[system.initial_env])}")
@@ -284,6 +335,12 @@ def dumps_spec(system: SASystem, header: str | None = None) -> str:
     out.append(f"discount = {_v(float(system.discount))}")
     if system.horizon is not None:
         out.append(f"horizon = {int(system.horizon)}")
+    return out
+
+
+def _dump_rewards(system: SASystem, st: list[str]) -> list[str]:
+    """The ``[rewards.*]`` tables' lines; all-zero tables are left out."""
+    out: list[str] = []
     enter = _sparse(system.enter_reward, st)
     if enter:
         out += ["", "[rewards.enter]"] + [f"{_k(k)} = {_v(v)}" for k, v in enter.items()]
@@ -296,38 +353,60 @@ def dumps_spec(system: SASystem, header: str | None = None) -> str:
         if np.any(col):
             out += ["", f"[rewards.action.{_k(op.name)}]"]
             out += [f"{_k(st[s])} = {_v(float(col[s]))}" for s in np.flatnonzero(col)]
+    return out
+
+
+def _dump_active(op: OperatorModel, st: list[str], base: str) -> list[str]:
+    """An operator's ``active`` table: one table if every state agrees, else ``by_state``."""
+    profs = list(op.profiles)
+    eye = np.eye(len(profs))
+    act = op.active_profile
+    if np.allclose(act, eye):
+        return []
+    common = act[0]
+    out = ["", f"[{base}.active]"]
+    if np.allclose(act, common):
+        return out + [f"{_k(p)} = {_v(_sparse(common[j], profs))}" for j, p in enumerate(profs)]
+    for s in range(len(st)):
+        if not np.allclose(act[s], eye):
+            out += ["", f"[{base}.active.by_state.{_k(st[s])}]"]
+            out += [f"{_k(p)} = {_v(_sparse(act[s, j], profs))}" for j, p in enumerate(profs)]
+    return out
+
+
+def _dump_operator(op: OperatorModel, st: list[str]) -> list[str]:
+    """One ``[operators.NAME]`` table with its performance, active and dormant sub-tables."""
+    profs = list(op.profiles)
+    base = f"operators.{_k(op.name)}"
+    out = ["", f"[{base}]", f"hidden = {_v(op.hidden)}", f"profiles = {_v(profs)}"]
+    if np.count_nonzero(op.initial) == 1 and not op.hidden:
+        out.append(f"initial = {_v(profs[int(np.argmax(op.initial))])}")
+    else:
+        dist = {p: float(v) for p, v in zip(profs, op.initial, strict=True)}
+        out.append(f"initial = {_v(dist)}")
+    for j, prof in enumerate(profs):
+        out += ["", f"[{base}.performance.{_k(prof)}]"]
+        for s in range(len(st)):
+            row = op.performance[j, s]
+            if row.any():
+                out.append(f"{_k(st[s])} = {_v(_sparse(row, st))}")
+    out += _dump_active(op, st, base)
+    if not np.allclose(op.dormant, np.eye(len(profs))):
+        out += ["", f"[{base}.dormant]"]
+        out += [f"{_k(p)} = {_v(_sparse(op.dormant[j], profs))}" for j, p in enumerate(profs)]
+    return out
+
+
+def dumps_spec(system: SASystem, header: str | None = None) -> str:
+    """The spec of ``system`` as TOML text that ``load_spec`` reads back to the same system."""
+    st = list(system.env_states)
+    out: list[str] = []
+    if header:
+        out += [f"# {line}" for line in header.splitlines()] + [""]
+    out += _dump_system(system, st)
+    out += _dump_rewards(system, st)
     for op in system.operators:
-        profs = list(op.profiles)
-        base = f"operators.{_k(op.name)}"
-        out += ["", f"[{base}]", f"hidden = {_v(op.hidden)}", f"profiles = {_v(profs)}"]
-        if np.count_nonzero(op.initial) == 1 and not op.hidden:
-            out.append(f"initial = {_v(profs[int(np.argmax(op.initial))])}")
-        else:
-            dist = {p: float(v) for p, v in zip(profs, op.initial, strict=True)}
-            out.append(f"initial = {_v(dist)}")
-        for j, prof in enumerate(profs):
-            out += ["", f"[{base}.performance.{_k(prof)}]"]
-            for s in range(len(st)):
-                row = op.performance[j, s]
-                if row.any():
-                    out.append(f"{_k(st[s])} = {_v(_sparse(row, st))}")
-        eye = np.eye(len(profs))
-        act = op.active_profile
-        if not np.allclose(act, eye):
-            common = act[0]
-            uniform = np.allclose(act, common)
-            out += ["", f"[{base}.active]"]
-            if uniform:
-                out += [f"{_k(p)} = {_v(_sparse(common[j], profs))}" for j, p in enumerate(profs)]
-            else:
-                for s in range(len(st)):
-                    if not np.allclose(act[s], eye):
-                        out += ["", f"[{base}.active.by_state.{_k(st[s])}]"]
-                        out += [f"{_k(p)} = {_v(_sparse(act[s, j], profs))}"
-                                for j, p in enumerate(profs)]
-        if not np.allclose(op.dormant, eye):
-            out += ["", f"[{base}.dormant]"]
-            out += [f"{_k(p)} = {_v(_sparse(op.dormant[j], profs))}" for j, p in enumerate(profs)]
+        out += _dump_operator(op, st)
     if system.meta:
         out += ["", "[meta]"] + [f"{_k(k)} = {_v(v)}" for k, v in system.meta.items()]
     return "\n".join(out) + "\n"
