@@ -89,77 +89,90 @@ class SASystem:
     def to_momdp(self, hidden: Sequence[str] | None = None) -> TabularMOMDP:
         """Compose the SA-MOMDP. ``hidden`` names the hidden operators (default: those whose
         ``hidden`` flag is set); ``hidden=[]`` gives the SA-MDP of Def 7."""
+        split = self._split(hidden)
+        ptr, nx, nh, pr, rw = self._transition_table(split)
+        obs_labels, hidden_labels = self._labels(split)
+        x0, b0 = self._start(split)
+        terminal = np.repeat(self.terminal, len(split.vis_combos))
+        return TabularMOMDP(
+            obs_labels=tuple(obs_labels), hidden_labels=hidden_labels,
+            action_labels=tuple(op.name for op in self.operators), x0=x0, b0=b0,
+            ptr=np.array(ptr), next_x=np.array(nx, dtype=np.int64),
+            next_h=np.array(nh, dtype=np.int64), prob=np.array(pr, dtype=float),
+            reward=np.array(rw, dtype=float), terminal=terminal,
+            discount=self.discount, horizon=self.horizon, name=self.name)
+
+    def _split(self, hidden: Sequence[str] | None) -> _ProfileSplit:
+        """Which operators are hidden, and every joint profile of each side, size-checked
+        before anything is enumerated."""
         hidden_names = ([op.name for op in self.operators if op.hidden] if hidden is None
                         else list(hidden))
         for name in hidden_names:
             self.operator(name)
         hid = [i for i, op in enumerate(self.operators) if op.name in hidden_names]
         vis = [i for i, op in enumerate(self.operators) if op.name not in hidden_names]
-        ops = self.operators
-        n_env = len(self.env_states)
-        vis_sizes = [ops[i].n_profiles for i in vis]
-        hid_sizes = [ops[i].n_profiles for i in hid]
-        check_model_size(n_env * math.prod(vis_sizes), math.prod(hid_sizes), len(ops),
-                         f"SA system {self.name!r}")
+        vis_sizes = [self.operators[i].n_profiles for i in vis]
+        hid_sizes = [self.operators[i].n_profiles for i in hid]
+        check_model_size(len(self.env_states) * math.prod(vis_sizes), math.prod(hid_sizes),
+                         len(self.operators), f"SA system {self.name!r}")
         vis_combos = list(itertools.product(*[range(n) for n in vis_sizes]))
         hid_combos = list(itertools.product(*[range(n) for n in hid_sizes]))
-        vis_index = {c: k for k, c in enumerate(vis_combos)}
-        hid_index = {c: k for k, c in enumerate(hid_combos)}
-        _X, _H, A = n_env * len(vis_combos), len(hid_combos), len(ops)
+        return _ProfileSplit(vis, hid, vis_combos, hid_combos,
+                             {c: k for k, c in enumerate(vis_combos)},
+                             {c: k for k, c in enumerate(hid_combos)})
 
-        def profiles_of(vc, hc):
-            prof = [0] * len(ops)
-            for i, p in zip(vis, vc, strict=True):
-                prof[i] = p
-            for i, p in zip(hid, hc, strict=True):
-                prof[i] = p
-            return prof
-
+    def _transition_table(self, split: _ProfileSplit) -> tuple[list, list, list, list, list]:
+        """The CSR rows (ptr, next x, next h, probability, reward), one row per (a, x, h)
+        in that order; a terminal state's rows are empty."""
+        n_vis = len(split.vis_combos)
         ptr, nx, nh, pr, rw = [0], [], [], [], []
-        for a in range(A):
-            for s in range(n_env):
-                for vc in vis_combos:
-                    for hc in hid_combos:
+        for a in range(len(self.operators)):
+            for s in range(len(self.env_states)):
+                for vc in split.vis_combos:
+                    for hc in split.hid_combos:
                         if not self.terminal[s]:
-                            prof = profiles_of(vc, hc)
-                            succ = self._successors(s, a, prof)
+                            succ = self._successors(s, a, split.profiles_of(vc, hc))
                             for (s2, prof2), p in succ.items():
-                                x2 = s2 * len(vis_combos) + vis_index[tuple(prof2[i] for i in vis)]
-                                h2 = hid_index[tuple(prof2[i] for i in hid)]
-                                nx.append(x2)
-                                nh.append(h2)
+                                vis2 = tuple(prof2[i] for i in split.vis)
+                                nx.append(s2 * n_vis + split.vis_index[vis2])
+                                nh.append(split.hid_index[tuple(prof2[i] for i in split.hid)])
                                 pr.append(p)
                                 rw.append(self.action_reward[s, a] + self.enter_reward[s2]
                                           + self.transition_reward[s, s2])
                         ptr.append(len(nx))
-        if len(vis_combos) == 1:
+        return ptr, nx, nh, pr, rw
+
+    def _labels(self, split: _ProfileSplit) -> tuple[tuple[str, ...], tuple[str, ...]]:
+        """Observable labels ("state|op=profile,..." or the bare state when every profile is
+        hidden) and hidden labels ("op=profile,..." or "-")."""
+        ops = self.operators
+        if len(split.vis_combos) == 1:
             obs_labels = self.env_states
         else:
             obs_labels = tuple(
                 f"{s}|" + ",".join(f"{ops[i].name}={ops[i].profiles[p]}"
-                                   for i, p in zip(vis, vc, strict=True))
-                for s in self.env_states for vc in vis_combos)
+                                   for i, p in zip(split.vis, vc, strict=True))
+                for s in self.env_states for vc in split.vis_combos)
         hidden_labels = tuple(
-            ",".join(f"{ops[i].name}={ops[i].profiles[p]}" for i, p in zip(hid, hc, strict=True))
-            or "-" for hc in hid_combos)
-        # Initial state: visible profiles must be known; the belief is the product of priors.
+            ",".join(f"{ops[i].name}={ops[i].profiles[p]}"
+                     for i, p in zip(split.hid, hc, strict=True))
+            or "-" for hc in split.hid_combos)
+        return obs_labels, hidden_labels
+
+    def _start(self, split: _ProfileSplit) -> tuple[int, np.ndarray]:
+        """Initial state: visible profiles must be known; the belief is the product of priors."""
+        ops = self.operators
         x0_vis = []
-        for i in vis:
+        for i in split.vis:
             init = ops[i].initial
             if np.count_nonzero(init) != 1:
                 raise SpecError(f"operator {ops[i].name!r} is visible but its initial profile "
                                 f"is uncertain ({init}); make it hidden or give one profile")
             x0_vis.append(int(np.argmax(init)))
-        x0 = self.initial_env * len(vis_combos) + vis_index[tuple(x0_vis)]
-        b0 = np.array([np.prod([ops[i].initial[p] for i, p in zip(hid, hc, strict=True)])
-                       for hc in hid_combos])
-        terminal = np.repeat(self.terminal, len(vis_combos))
-        return TabularMOMDP(
-            obs_labels=tuple(obs_labels), hidden_labels=hidden_labels,
-            action_labels=tuple(op.name for op in ops), x0=x0, b0=b0, ptr=np.array(ptr),
-            next_x=np.array(nx, dtype=np.int64), next_h=np.array(nh, dtype=np.int64),
-            prob=np.array(pr, dtype=float), reward=np.array(rw, dtype=float), terminal=terminal,
-            discount=self.discount, horizon=self.horizon, name=self.name)
+        x0 = self.initial_env * len(split.vis_combos) + split.vis_index[tuple(x0_vis)]
+        b0 = np.array([np.prod([ops[i].initial[p] for i, p in zip(split.hid, hc, strict=True)])
+                       for hc in split.hid_combos])
+        return x0, b0
 
     def merged(self) -> SASystem:
         """The same system with each hidden operator's profiles merged into one, weighted by
@@ -211,3 +224,25 @@ class SASystem:
         if abs(total - 1) > ROW_TOLERANCE:  # pragma: no cover - validation catches this
             raise SpecError(f"transitions from state {self.env_states[s]!r} sum to {total}")
         return out
+
+
+@dataclass(frozen=True)
+class _ProfileSplit:
+    """The operators split into visible and hidden ones, with each side's joint profiles
+    (``vis_combos``, ``hid_combos``) and their indices."""
+
+    vis: list[int]
+    hid: list[int]
+    vis_combos: list[tuple[int, ...]]
+    hid_combos: list[tuple[int, ...]]
+    vis_index: dict
+    hid_index: dict
+
+    def profiles_of(self, vc: tuple[int, ...], hc: tuple[int, ...]) -> list[int]:
+        """Every operator's profile, from the visible and the hidden joint profile."""
+        prof = [0] * (len(self.vis) + len(self.hid))
+        for i, p in zip(self.vis, vc, strict=True):
+            prof[i] = p
+        for i, p in zip(self.hid, hc, strict=True):
+            prof[i] = p
+        return prof
