@@ -162,22 +162,22 @@ def _player(value: Any, where: str, group: str, allow_list: bool) -> list[Player
     return specs
 
 
-def load_config(path_or_dict: str | Path | dict[str, Any],
-                source: str | None = None) -> TournamentConfig:
-    """Read and validate a tournament config (a TOML path or an equivalent dict)."""
+def _read_raw(path_or_dict: str | Path | dict[str, Any],
+              source: str | None) -> tuple[dict[str, Any], str]:
+    """The config as a fresh dict, and the name its errors start with."""
     if isinstance(path_or_dict, dict):
-        raw = copy.deepcopy(path_or_dict)
-        src = source or "<config>"
-    else:
-        path = Path(path_or_dict)
-        src = source or str(path)
-        text = read_user_text(path, "tournament config", MAX_SPEC_BYTES, SpecError)
-        try:
-            raw = tomllib.loads(text)
-        except tomllib.TOMLDecodeError as exc:
-            raise SpecError(f"{src}: not valid TOML: {exc}") from None
-    check_keys(raw, _TOP_KEYS, src)
+        return copy.deepcopy(path_or_dict), source or "<config>"
+    path = Path(path_or_dict)
+    src = source or str(path)
+    text = read_user_text(path, "tournament config", MAX_SPEC_BYTES, SpecError)
+    try:
+        return tomllib.loads(text), src
+    except tomllib.TOMLDecodeError as exc:
+        raise SpecError(f"{src}: not valid TOML: {exc}") from None
 
+
+def _name_and_game(raw: dict[str, Any], src: str) -> tuple[str, str]:
+    """The tournament's name (default: the file's stem) and its game, resolved now."""
     name = raw.get("name", Path(src).stem if src != "<config>" else "tournament")
     if not isinstance(name, str) or not name:
         raise SpecError(f"{src}: 'name' must be a non-empty string, got {name!r}")
@@ -187,8 +187,11 @@ def load_config(path_or_dict: str | Path | dict[str, Any],
     if not isinstance(game, str) or not game:
         raise SpecError(f"{src}: 'game' must be a non-empty string, got {game!r}")
     _resolve("games", game, f"{src}: game")
+    return name, game
 
-    game_params = copy.deepcopy(expect_table(raw.get("game_params", {}), f"{src}: [game_params]"))
+
+def _sweep(raw: dict[str, Any], src: str) -> dict[str, list]:
+    """``[sweep]``: each game parameter's non-empty list of distinct values."""
     sweep_raw = expect_table(raw.get("sweep", {}), f"{src}: [sweep]")
     sweep: dict[str, list] = {}
     for key, values in sweep_raw.items():
@@ -204,20 +207,33 @@ def load_config(path_or_dict: str | Path | dict[str, Any],
         if key in RESERVED_CELL_KEYS:
             raise SpecError(f"{where}: {key!r} is reserved; rename the parameter")
         sweep[key] = copy.deepcopy(values)
+    return sweep
 
+
+def _operators(raw: dict[str, Any], sweep: dict[str, list],
+               src: str) -> dict[str, list[PlayerSpec]]:
+    """``[operators]``: each agent's operator (or a sweep of them, not named like a parameter)."""
     ops_raw = expect_table(raw.get("operators", {}), f"{src}: [operators]")
     operators = {agent: _player(spec, f"{src}: [operators] {agent}", "operators", True)
                  for agent, spec in ops_raw.items()}
     clash = sorted(set(sweep) & {a for a, s in operators.items() if len(s) > 1})
     if clash:
         raise SpecError(f"{src}: {clash} is both a sweep parameter and a swept operator agent")
+    return operators
 
+
+def _arbiters(raw: dict[str, Any], src: str) -> dict[str, PlayerSpec]:
+    """``[arbiters]``: at least one, label -> spec in config order."""
     arb_raw = expect_table(raw.get("arbiters", {}), f"{src}: [arbiters]")
     if not arb_raw:
         raise SpecError(f"{src}: [arbiters] is empty: give at least one arbiter")
-    arbiters = {label: _player(spec, f"{src}: [arbiters] {label}", "arbiters", False)[0]
-                for label, spec in arb_raw.items()}
+    return {label: _player(spec, f"{src}: [arbiters] {label}", "arbiters", False)[0]
+            for label, spec in arb_raw.items()}
 
+
+def _run(raw: dict[str, Any], arbiters: dict[str, PlayerSpec],
+         src: str) -> tuple[int, int, str, str, int | None]:
+    """``[run]``: (episodes, seed, metric, baseline, batch), with their defaults."""
     run = expect_table(raw.get("run", {}), f"{src}: [run]")
     check_keys(run, _RUN_KEYS, f"{src}: [run]")
     episodes = _int(run.get("episodes", 100), f"{src}: [run] episodes", 1)
@@ -233,6 +249,20 @@ def load_config(path_or_dict: str | Path | dict[str, Any],
     batch = run.get("batch")
     if batch is not None:
         batch = _int(batch, f"{src}: [run] batch", 1)
+    return episodes, seed, metric, baseline, batch
+
+
+def load_config(path_or_dict: str | Path | dict[str, Any],
+                source: str | None = None) -> TournamentConfig:
+    """Read and validate a tournament config (a TOML path or an equivalent dict)."""
+    raw, src = _read_raw(path_or_dict, source)
+    check_keys(raw, _TOP_KEYS, src)
+    name, game = _name_and_game(raw, src)
+    game_params = copy.deepcopy(expect_table(raw.get("game_params", {}), f"{src}: [game_params]"))
+    sweep = _sweep(raw, src)
+    operators = _operators(raw, sweep, src)
+    arbiters = _arbiters(raw, src)
+    episodes, seed, metric, baseline, batch = _run(raw, arbiters, src)
     return TournamentConfig(name=name, game=game, game_params=game_params, sweep=sweep,
                             operators=operators, arbiters=arbiters, episodes=episodes,
                             seed=seed, metric=metric, baseline=baseline, batch=batch, raw=raw,
