@@ -81,27 +81,30 @@ def _canon(value: str, known: tuple[str, ...]) -> str | None:
     return None
 
 
-def parse_level(text: str, source: str = "<string>", name: str | None = None) -> Level:
-    """Parse and validate a level; a LevelError names the file, line and element."""
+def _xml_elements(text: str, source: str) -> list[tuple[str, dict[str, str], int]]:
+    """Every element as (tag, attributes, line), in document order, within the nesting and
+    element-count limits; Science Birds' unclosed tags and wrong declaration tolerated."""
     text = _DECL.sub("", text, count=1)
     text = _UNCLOSED.sub(lambda m: f"<{m.group(1)}{m.group(2)}/>", text)
-    elements: list[tuple[str, dict[str, str], int, tuple[str, ...]]] = []
-    stack: list[str] = []
+    elements: list[tuple[str, dict[str, str], int]] = []
+    depth = 0
     parser = xml.parsers.expat.ParserCreate()
 
     def start(tag: str, attrs: dict[str, str]) -> None:
+        nonlocal depth
         line = parser.CurrentLineNumber
-        if len(stack) >= MAX_LEVEL_DEPTH:
-            raise LevelError(f"{source}:{line}: <{tag}> is nested {len(stack) + 1} deep; a "
+        if depth >= MAX_LEVEL_DEPTH:
+            raise LevelError(f"{source}:{line}: <{tag}> is nested {depth + 1} deep; a "
                              f"level may nest at most {MAX_LEVEL_DEPTH}")
         if len(elements) >= MAX_LEVEL_ELEMENTS:
             raise LevelError(f"{source}:{line}: more than {MAX_LEVEL_ELEMENTS} elements; the "
                              "limit for a level")
-        elements.append((tag, attrs, line, tuple(stack)))
-        stack.append(tag)
+        elements.append((tag, attrs, line))
+        depth += 1
 
     def end(tag: str) -> None:
-        stack.pop()
+        nonlocal depth
+        depth -= 1
 
     parser.StartElementHandler = start
     parser.EndElementHandler = end
@@ -110,54 +113,79 @@ def parse_level(text: str, source: str = "<string>", name: str | None = None) ->
     except xml.parsers.expat.ExpatError as exc:
         raise LevelError(f"{source}:{exc.lineno}: malformed XML: "
                          f"{xml.parsers.expat.ErrorString(exc.code)}") from None
+    return elements
+
+
+def _bird(attrs: dict[str, str], where: str) -> str:
+    """A ``<Bird>``'s type (default BirdRed)."""
+    kind = _canon(_name(attrs, "type", "BirdRed"), BIRD_TYPES)
+    if kind is None:
+        raise LevelError(f"{where}: unknown bird type {_name(attrs, 'type')!r}; "
+                         f"known: {', '.join(BIRD_TYPES)}")
+    return kind
+
+
+def _block(attrs: dict[str, str], where: str, line: int) -> Block:
+    """A ``<Block>``: its type and material are required."""
+    kind = _canon(_name(attrs, "type"), BLOCK_TYPE_NAMES)
+    if kind is None:
+        raise LevelError(f"{where}: unknown block type {_name(attrs, 'type')!r}; "
+                         f"known: {', '.join(BLOCK_TYPE_NAMES)}")
+    material = _canon(_name(attrs, "material"), MATERIAL_NAMES)
+    if material is None:
+        raise LevelError(f"{where}: unknown material {_name(attrs, 'material')!r}; "
+                         f"known: {', '.join(MATERIAL_NAMES)}")
+    return Block(kind, material, _attr(attrs, "x", where), _attr(attrs, "y", where),
+                 _attr(attrs, "rotation", where, 0.0), line)
+
+
+def _pig(attrs: dict[str, str], where: str, line: int) -> Pig:
+    """A ``<Pig>`` (default type BasicSmall)."""
+    kind = _canon(_name(attrs, "type", "BasicSmall"), PIG_TYPE_NAMES)
+    if kind is None:
+        raise LevelError(f"{where}: unknown pig type {_name(attrs, 'type')!r}; "
+                         f"known: {', '.join(PIG_TYPE_NAMES)}")
+    return Pig(kind, _attr(attrs, "x", where), _attr(attrs, "y", where),
+               _attr(attrs, "rotation", where, 0.0), line)
+
+
+def _platform(attrs: dict[str, str], where: str, line: int) -> Platform:
+    """A ``<Platform>``: its scale is in platform units and must be positive."""
+    sx = _attr(attrs, "scaleX", where, 1.0)
+    sy = _attr(attrs, "scaleY", where, 1.0)
+    if sx <= 0 or sy <= 0:
+        raise LevelError(f"{where}: scaleX and scaleY must be > 0")
+    return Platform(_attr(attrs, "x", where), _attr(attrs, "y", where),
+                    sx * PLATFORM_UNIT, sy * PLATFORM_UNIT,
+                    _attr(attrs, "rotation", where, 0.0), line)
+
+
+def parse_level(text: str, source: str = "<string>", name: str | None = None) -> Level:
+    """Parse and validate a level; a LevelError names the file, line and element."""
+    elements = _xml_elements(text, source)
     if not elements or elements[0][0].lower() != "level":
         raise LevelError(f"{source}:1: the root element must be <Level>")
     level = Level(name=name or Path(source).stem, birds=[], source=source)
     seen_birds = seen_sling = False
-    for tag, attrs, line, _parents in elements[1:]:
+    for tag, attrs, line in elements[1:]:
         where = f"{source}:{line}: <{tag}>"
         low = tag.lower()
         if low == "birds":
             seen_birds = True
         elif low == "bird":
-            kind = _canon(_name(attrs, "type", "BirdRed"), BIRD_TYPES)
-            if kind is None:
-                raise LevelError(f"{where}: unknown bird type {_name(attrs, 'type')!r}; "
-                                 f"known: {', '.join(BIRD_TYPES)}")
-            level.birds.append(kind)
+            level.birds.append(_bird(attrs, where))
         elif low == "slingshot":
             seen_sling = True
             level.slingshot = (_attr(attrs, "x", where), _attr(attrs, "y", where))
         elif low == "block":
-            kind = _canon(_name(attrs, "type"), BLOCK_TYPE_NAMES)
-            if kind is None:
-                raise LevelError(f"{where}: unknown block type {_name(attrs, 'type')!r}; "
-                                 f"known: {', '.join(BLOCK_TYPE_NAMES)}")
-            material = _canon(_name(attrs, "material"), MATERIAL_NAMES)
-            if material is None:
-                raise LevelError(f"{where}: unknown material {_name(attrs, 'material')!r}; "
-                                 f"known: {', '.join(MATERIAL_NAMES)}")
-            level.blocks.append(Block(kind, material, _attr(attrs, "x", where),
-                                      _attr(attrs, "y", where),
-                                      _attr(attrs, "rotation", where, 0.0), line))
+            level.blocks.append(_block(attrs, where, line))
         elif low == "pig":
-            kind = _canon(_name(attrs, "type", "BasicSmall"), PIG_TYPE_NAMES)
-            if kind is None:
-                raise LevelError(f"{where}: unknown pig type {_name(attrs, 'type')!r}; "
-                                 f"known: {', '.join(PIG_TYPE_NAMES)}")
-            level.pigs.append(Pig(kind, _attr(attrs, "x", where), _attr(attrs, "y", where),
-                                  _attr(attrs, "rotation", where, 0.0), line))
+            level.pigs.append(_pig(attrs, where, line))
         elif low == "tnt":
             level.tnt.append(Tnt(_attr(attrs, "x", where), _attr(attrs, "y", where),
                                  _attr(attrs, "rotation", where, 0.0), line))
         elif low == "platform":
-            sx = _attr(attrs, "scaleX", where, 1.0)
-            sy = _attr(attrs, "scaleY", where, 1.0)
-            if sx <= 0 or sy <= 0:
-                raise LevelError(f"{where}: scaleX and scaleY must be > 0")
-            level.platforms.append(Platform(_attr(attrs, "x", where), _attr(attrs, "y", where),
-                                            sx * PLATFORM_UNIT, sy * PLATFORM_UNIT,
-                                            _attr(attrs, "rotation", where, 0.0), line))
+            level.platforms.append(_platform(attrs, where, line))
         # Camera, GameObjects, Score and unknown decorations are accepted and ignored.
     if not seen_birds or not level.birds:
         raise LevelError(f"{source}: the level has no birds (add <Birds><Bird type=\"BirdRed\"/>"
