@@ -90,10 +90,15 @@ class UAVMap:
         return dist
 
 
-def parse_map(text: str, name: str = "map") -> UAVMap:
-    """Parse the text of a map file; ``name`` (usually the path) prefixes every error."""
-    grid: list[tuple[int, str]] = []      # (line number, row text)
-    start_directive: tuple[int, int, int] | None = None   # (line, col, waypoint number)
+_Placed = tuple[int, int, tuple[int, int]]   # (line, column, cell) of a symbol in the file
+
+
+def _grid_lines(text: str, name: str
+                ) -> tuple[list[tuple[int, str]], tuple[int, int, int] | None]:
+    """The grid rows as (line number, row text), comments and blank lines dropped, and the
+    ``start: Wk`` directive as (line, column, k) if there is one."""
+    grid: list[tuple[int, str]] = []
+    start_directive: tuple[int, int, int] | None = None
     for lineno, raw in enumerate(text.splitlines(), start=1):
         line = raw.split(";", 1)[0].rstrip()
         if not line.strip():
@@ -110,16 +115,16 @@ def parse_map(text: str, name: str = "map") -> UAVMap:
             start_directive = (lineno, col, int(value[1:]))
             continue
         grid.append((lineno, line))
-    if not grid:
-        raise MapError(f"{name}:1:1: the map has no grid rows")
-    width = len(grid[0][1])
-    if len(grid) * width > MAX_MAP_CELLS:
-        raise MapError(f"{name}:1:1: {len(grid)} rows x {width} columns = {len(grid) * width} "
-                       f"cells; a map may have at most {MAX_MAP_CELLS}")
+    return grid, start_directive
+
+
+def _read_cells(grid: list[tuple[int, str]], width: int, name: str
+                ) -> tuple[set[tuple[int, int]], dict[int, _Placed], _Placed | None]:
+    """The free cells, the waypoints (number -> where) and the 'S' start (if any), with
+    every symbol checked."""
     free: set[tuple[int, int]] = set()
-    waypoints: dict[int, tuple[int, int, tuple[int, int]]] = {}   # number -> (line, col, cell)
-    start: tuple[int, int] | None = None
-    start_at: tuple[int, int] | None = None
+    waypoints: dict[int, _Placed] = {}
+    start: _Placed | None = None
     for r, (lineno, row) in enumerate(grid):
         if len(row) != width:
             col = min(len(row), width) + 1
@@ -134,8 +139,8 @@ def parse_map(text: str, name: str = "map") -> UAVMap:
             elif ch == START:
                 if start is not None:
                     raise MapError(f"{where}: a second start 'S' (the first is at line "
-                                   f"{start_at[0]}, column {start_at[1]})")
-                start, start_at = (r, c), (lineno, c + 1)
+                                   f"{start[0]}, column {start[1]})")
+                start = (lineno, c + 1, (r, c))
                 free.add((r, c))
             elif ch.isdigit() and ch != "0":
                 k = int(ch)
@@ -147,32 +152,53 @@ def parse_map(text: str, name: str = "map") -> UAVMap:
             else:
                 raise MapError(f"{where}: unknown symbol {ch!r}; use '.' free, 'X' no-fly, "
                                "'S' start, '1'-'9' waypoints")
+    return free, waypoints, start
+
+
+def _the_start(start: _Placed | None, start_directive: tuple[int, int, int] | None,
+               waypoints: dict[int, _Placed], first_line: int, name: str) -> _Placed:
+    """Exactly one start: the grid's 'S' or the directive's waypoint."""
+    if start_directive is not None:
+        lineno, col, k = start_directive
+        if start is not None:
+            raise MapError(f"{name}:{lineno}:{col}: two starts: this directive and the 'S' at "
+                           f"line {start[0]}, column {start[1]}")
+        if k not in waypoints:
+            raise MapError(f"{name}:{lineno}:{col}: start W{k} is not a waypoint of the map")
+        start = (lineno, col, waypoints[k][2])
+    if start is None:
+        raise MapError(f"{name}:{first_line}:1: no start: put 'S' in the grid or a "
+                       "'start: W1' line")
+    return start
+
+
+def parse_map(text: str, name: str = "map") -> UAVMap:
+    """Parse the text of a map file; ``name`` (usually the path) prefixes every error."""
+    grid, start_directive = _grid_lines(text, name)
+    if not grid:
+        raise MapError(f"{name}:1:1: the map has no grid rows")
+    width = len(grid[0][1])
+    if len(grid) * width > MAX_MAP_CELLS:
+        raise MapError(f"{name}:1:1: {len(grid)} rows x {width} columns = {len(grid) * width} "
+                       f"cells; a map may have at most {MAX_MAP_CELLS}")
+    free, waypoints, start = _read_cells(grid, width, name)
     if not waypoints:
         raise MapError(f"{name}:{grid[0][0]}:1: the map has no waypoints ('1'-'9')")
     missing = [k for k in range(1, max(waypoints) + 1) if k not in waypoints]
     if missing:
         raise MapError(f"{name}:{grid[0][0]}:1: waypoints must be numbered 1..n without gaps; "
                        f"missing W{missing[0]}")
-    if start_directive is not None:
-        lineno, col, k = start_directive
-        if start is not None:
-            raise MapError(f"{name}:{lineno}:{col}: two starts: this directive and the 'S' at "
-                           f"line {start_at[0]}, column {start_at[1]}")
-        if k not in waypoints:
-            raise MapError(f"{name}:{lineno}:{col}: start W{k} is not a waypoint of the map")
-        start, start_at = waypoints[k][2], (lineno, col)
-    if start is None:
-        raise MapError(f"{name}:{grid[0][0]}:1: no start: put 'S' in the grid or a "
-                       "'start: W1' line")
+    start_line, start_col, start_cell = _the_start(start, start_directive, waypoints,
+                                                   grid[0][0], name)
     the_map = UAVMap(rows=len(grid), cols=width, free=frozenset(free),
-                     waypoints=tuple(waypoints[k][2] for k in sorted(waypoints)), start=start,
-                     name=name, text=text)
-    reach = the_map.distances_to(start)
+                     waypoints=tuple(waypoints[k][2] for k in sorted(waypoints)),
+                     start=start_cell, name=name, text=text)
+    reach = the_map.distances_to(start_cell)
     for k in sorted(waypoints):
         lineno, col, cell = waypoints[k]
         if cell not in reach:
             raise MapError(f"{name}:{lineno}:{col}: waypoint W{k} is unreachable from the start "
-                           f"(line {start_at[0]}, column {start_at[1]})")
+                           f"(line {start_line}, column {start_col})")
     return the_map
 
 
