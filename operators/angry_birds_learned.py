@@ -168,38 +168,26 @@ def collect(levels: int, seed: int, per_state: int, angle_noise: float, power_no
     return np.concatenate(xs), np.concatenate([np.asarray(y, float) for y in ys])
 
 
-def train(levels: int = 120, seed: int = 0, per_state: int = 8, epochs: int = 200,
-          hidden: int = 64, lr: float = 1e-3, angle_noise: float = 0.5,
-          power_noise: float = 0.02, out: str | Path = WEIGHTS, progress=None,
-          data: str | Path | None = None, style: str = "competition") -> dict[str, Any]:
-    """Collect simulated shots in generated levels of ``style`` (the generator's), fit the
-    scorer (MSE on kills, the epoch with the lowest validation error is kept), save weights
-    to ``out``. ``data``: an .npz of collected shots, reused if it exists, else written
-    after collecting."""
-    if levels < 1 or per_state < 1 or epochs < 1 or hidden < 1:
-        raise ParameterError("levels, per_state, epochs and hidden must all be >= 1")
-    torch = _torch()
-    t0 = time.perf_counter()
+def _shot_data(data: str | Path | None, collect_args: tuple) -> tuple[np.ndarray, np.ndarray]:
+    """The (features, kills) to fit: read from ``data`` if it exists, else collected with
+    ``collect(*collect_args)`` (and written to ``data`` if given)."""
     if data is not None and Path(data).exists():
         with np.load(data) as saved:
             x, y = saved["x"], saved["y"]
         if x.shape[1:] != (N_FEATURES,):
             raise ParameterError(f"{data}: features of width {x.shape[1:]}, expected "
                                  f"{N_FEATURES}")
-    else:
-        x, y = collect(levels, seed, per_state, angle_noise, power_noise, progress, style)
-        if data is not None:
-            np.savez_compressed(data, x=x, y=y)
-    t_collect = time.perf_counter() - t0
-    torch.manual_seed(seed)
-    gen = np.random.default_rng(seed + 1)
-    order = gen.permutation(len(x))
-    n_val = max(1, len(x) // 5)
-    val, tr = order[:n_val], order[n_val:]
-    mean, std = x[tr].mean(0), x[tr].std(0) + 1e-6
-    xt = torch.tensor((x - mean) / std, dtype=torch.float32)
-    yt = torch.tensor(y, dtype=torch.float32)[:, None]
-    net = _net(torch, hidden)
+        return x, y
+    x, y = collect(*collect_args)
+    if data is not None:
+        np.savez_compressed(data, x=x, y=y)
+    return x, y
+
+
+def _fit(torch, net, xt, yt, tr: np.ndarray, val: np.ndarray, gen: np.random.Generator,
+         epochs: int, lr: float) -> int:
+    """Adam on MSE in batches of 256 over ``tr`` for ``epochs`` epochs; ``net`` ends with the
+    weights of the epoch with the lowest validation error, whose number is returned."""
     opt = torch.optim.Adam(net.parameters(), lr=lr, weight_decay=1e-4)
     batch = 256
     best = (float("inf"), 0, copy.deepcopy(net.state_dict()))
@@ -216,13 +204,40 @@ def train(levels: int = 120, seed: int = 0, per_state: int = 8, epochs: int = 20
         if v < best[0]:
             best = (v, epoch + 1, copy.deepcopy(net.state_dict()))
     net.load_state_dict(best[2])
+    return best[1]
+
+
+def train(levels: int = 120, seed: int = 0, per_state: int = 8, epochs: int = 200,
+          hidden: int = 64, lr: float = 1e-3, angle_noise: float = 0.5,
+          power_noise: float = 0.02, out: str | Path = WEIGHTS, progress=None,
+          data: str | Path | None = None, style: str = "competition") -> dict[str, Any]:
+    """Collect simulated shots in generated levels of ``style`` (the generator's), fit the
+    scorer (MSE on kills, the epoch with the lowest validation error is kept), save weights
+    to ``out``. ``data``: an .npz of collected shots, reused if it exists, else written
+    after collecting."""
+    if levels < 1 or per_state < 1 or epochs < 1 or hidden < 1:
+        raise ParameterError("levels, per_state, epochs and hidden must all be >= 1")
+    torch = _torch()
+    t0 = time.perf_counter()
+    x, y = _shot_data(data, (levels, seed, per_state, angle_noise, power_noise, progress, style))
+    t_collect = time.perf_counter() - t0
+    torch.manual_seed(seed)
+    gen = np.random.default_rng(seed + 1)
+    order = gen.permutation(len(x))
+    n_val = max(1, len(x) // 5)
+    val, tr = order[:n_val], order[n_val:]
+    mean, std = x[tr].mean(0), x[tr].std(0) + 1e-6
+    xt = torch.tensor((x - mean) / std, dtype=torch.float32)
+    yt = torch.tensor(y, dtype=torch.float32)[:, None]
+    net = _net(torch, hidden)
+    best_epoch = _fit(torch, net, xt, yt, tr, val, gen, epochs, lr)
     with torch.no_grad():
         val_mse = float(torch.nn.functional.mse_loss(net(xt[val]), yt[val]))
         train_mse = float(torch.nn.functional.mse_loss(net(xt[tr]), yt[tr]))
     baseline = float(np.mean((y[val] - y[tr].mean()) ** 2))
     meta = {"levels": levels, "level_style": style, "seed": seed, "per_state": per_state,
             "epochs": epochs,
-            "hidden": hidden, "samples": int(len(x)), "best_epoch": best[1],
+            "hidden": hidden, "samples": int(len(x)), "best_epoch": best_epoch,
             "val_mse": val_mse,
             "train_mse": train_mse, "val_mse_constant": baseline,
             "angle_noise": angle_noise, "power_noise": power_noise,
