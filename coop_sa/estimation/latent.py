@@ -133,6 +133,87 @@ class Expected:
 
 
 @nb.njit(cache=True)
+def _emissions(x, y, active, n, L, E, em):  # pragma: no cover - compiled
+    """em[t, k]: the probability of step t's transition under profile k (1 where another
+    operator acted: the step says nothing of this operator's profile)."""
+    K = E.shape[0]
+    for t in range(L):
+        for k in range(K):
+            em[t, k] = E[k, x[n, t], y[n, t]] if active[n, t] else 1.0
+
+
+@nb.njit(cache=True)
+def _forward(active, n, L, pi, A, D, em, alpha, scale):  # pragma: no cover - compiled
+    """Scaled forward pass of episode n into alpha and scale; False if a step after the
+    first has probability 0."""
+    K = pi.shape[0]
+    tot = 0.0
+    for k in range(K):
+        alpha[0, k] = pi[k] * em[0, k]
+        tot += alpha[0, k]
+    scale[0] = tot
+    for k in range(K):
+        alpha[0, k] /= tot
+    for t in range(1, L):
+        M = A if active[n, t - 1] else D
+        tot = 0.0
+        for j in range(K):
+            acc = 0.0
+            for k in range(K):
+                acc += alpha[t - 1, k] * M[k, j]
+            alpha[t, j] = acc * em[t, j]
+            tot += alpha[t, j]
+        scale[t] = tot
+        if tot <= 0.0:
+            return False
+        for j in range(K):
+            alpha[t, j] /= tot
+    return True
+
+
+@nb.njit(cache=True)
+def _backward(active, n, L, A, D, em, scale, beta):  # pragma: no cover - compiled
+    """Backward pass of episode n into beta, scaled by the forward pass's scale."""
+    K = beta.shape[1]
+    for k in range(K):
+        beta[L - 1, k] = 1.0
+    for t in range(L - 2, -1, -1):
+        M = A if active[n, t] else D
+        for k in range(K):
+            acc = 0.0
+            for j in range(K):
+                acc += M[k, j] * em[t + 1, j] * beta[t + 1, j]
+            beta[t, k] = acc / scale[t + 1]
+
+
+@nb.njit(cache=True)
+def _accumulate(x, y, active, n, L, A, D, em, alpha, beta, scale, loglik,
+                c_init, c_act, c_dor, c_em):  # pragma: no cover - compiled
+    """Add episode n's expected counts; returns ``loglik`` plus its log-likelihood."""
+    K = alpha.shape[1]
+    for t in range(L):
+        loglik += np.log(scale[t])
+        for k in range(K):
+            g = alpha[t, k] * beta[t, k]
+            if t == 0:
+                c_init[k] += g
+            if active[n, t]:
+                c_em[k, x[n, t], y[n, t]] += g
+    for t in range(L - 1):
+        act = active[n, t]
+        M = A if act else D
+        for k in range(K):
+            for j in range(K):
+                xi = (alpha[t, k] * M[k, j] * em[t + 1, j] * beta[t + 1, j]
+                      / scale[t + 1])
+                if act:
+                    c_act[k, j] += xi
+                else:
+                    c_dor[k, j] += xi
+    return loglik
+
+
+@nb.njit(cache=True)
 def _forward_backward(x, y, active, lengths, pi, A, D, E):  # pragma: no cover - compiled
     """Scaled forward-backward per episode; returns the log-likelihood and expected counts
     (initial, active transitions, dormant transitions, emissions)."""
@@ -152,60 +233,12 @@ def _forward_backward(x, y, active, lengths, pi, A, D, E):  # pragma: no cover -
         L = lengths[n]
         if L == 0:
             continue
-        for t in range(L):
-            for k in range(K):
-                em[t, k] = E[k, x[n, t], y[n, t]] if active[n, t] else 1.0
-        tot = 0.0
-        for k in range(K):
-            alpha[0, k] = pi[k] * em[0, k]
-            tot += alpha[0, k]
-        scale[0] = tot
-        for k in range(K):
-            alpha[0, k] /= tot
-        for t in range(1, L):
-            M = A if active[n, t - 1] else D
-            tot = 0.0
-            for j in range(K):
-                acc = 0.0
-                for k in range(K):
-                    acc += alpha[t - 1, k] * M[k, j]
-                alpha[t, j] = acc * em[t, j]
-                tot += alpha[t, j]
-            scale[t] = tot
-            if tot <= 0.0:
-                return -np.inf, c_init, c_act, c_dor, c_em
-            for j in range(K):
-                alpha[t, j] /= tot
-        if scale[0] <= 0.0:
+        _emissions(x, y, active, n, L, E, em)
+        if not _forward(active, n, L, pi, A, D, em, alpha, scale) or scale[0] <= 0.0:
             return -np.inf, c_init, c_act, c_dor, c_em
-        for k in range(K):
-            beta[L - 1, k] = 1.0
-        for t in range(L - 2, -1, -1):
-            M = A if active[n, t] else D
-            for k in range(K):
-                acc = 0.0
-                for j in range(K):
-                    acc += M[k, j] * em[t + 1, j] * beta[t + 1, j]
-                beta[t, k] = acc / scale[t + 1]
-        for t in range(L):
-            loglik += np.log(scale[t])
-            for k in range(K):
-                g = alpha[t, k] * beta[t, k]
-                if t == 0:
-                    c_init[k] += g
-                if active[n, t]:
-                    c_em[k, x[n, t], y[n, t]] += g
-        for t in range(L - 1):
-            act = active[n, t]
-            M = A if act else D
-            for k in range(K):
-                for j in range(K):
-                    xi = (alpha[t, k] * M[k, j] * em[t + 1, j] * beta[t + 1, j]
-                          / scale[t + 1])
-                    if act:
-                        c_act[k, j] += xi
-                    else:
-                        c_dor[k, j] += xi
+        _backward(active, n, L, A, D, em, scale, beta)
+        loglik = _accumulate(x, y, active, n, L, A, D, em, alpha, beta, scale, loglik,
+                             c_init, c_act, c_dor, c_em)
     return loglik, c_init, c_act, c_dor, c_em
 
 
