@@ -24,8 +24,6 @@ from coop_sa.play.agents import Arbiter
 from coop_sa.play.arbiter_env import ObservationEncoder, arbiter_box, encoded_size
 from coop_sa.play.episode import ARBITER
 
-# The shipped policy: UAV, default map, n_f = 5 (docs/learned_arbiter.md says how it was made).
-SHIPPED = Path(__file__).parent / "learned_policies" / "uav_nf5"
 POLICY_FILE, META_FILE = "policy.pt", "arbiter.json"
 RECURRENT = {"recurrent-ppo"}
 
@@ -123,15 +121,20 @@ class GreedyNet:
 
 
 class LearnedArbiter(Arbiter):
-    """Plays the saved policy in ``path`` (default: the shipped UAV n_f = 5 policy), greedily:
-    the most probable choice, so the arbiter itself draws nothing at random."""
+    """Plays the saved policy in ``path`` (a folder written by ``coop-sa train-arbiter``),
+    greedily: the most probable choice, so the arbiter itself draws nothing at random. The
+    UAV's shipped policy is ``uav-learned`` (``games.uav.arbiters``)."""
 
     name = "learned-arbiter"
 
     def __init__(self, path: str | None = None, game_params: dict | None = None):
         # game_params: given by play and tournaments to every factory that takes it; the
         # policy reads its game from the attached env instead
-        folder = Path(path) if path else SHIPPED
+        if not path:
+            raise ParameterError(f"{self.name} needs path=DIR, a policy folder written by "
+                                 "coop-sa train-arbiter (--arbiter-arg path=DIR); the UAV's "
+                                 "shipped policy is the arbiter uav-learned")
+        folder = Path(path)
         policy = folder / POLICY_FILE
         self.path = str(folder)
         self.policy, self.meta = load_policy(self.path, policy.stat().st_mtime

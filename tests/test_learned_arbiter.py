@@ -20,12 +20,16 @@ from coop_sa.cli import main  # noqa: E402
 from coop_sa.errors import ParameterError  # noqa: E402
 from coop_sa.play.arbiter_env import encode_observation  # noqa: E402
 from coop_sa.play.episode import run_episode  # noqa: E402
+from games.uav.arbiters import LEARNED_POLICY, uav_learned_arbiter  # noqa: E402
 from planners.baselines import AlwaysArbiter  # noqa: E402
-from planners.learned_arbiter import SHIPPED, LearnedArbiter, load_policy  # noqa: E402
+from planners.learned_arbiter import LearnedArbiter, load_policy  # noqa: E402
 from planners.train_arbiter import TrainConfig, make_env  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 UAV = TrainConfig(game="uav", out="unused", game_args={"n_f": 5})
+# uav-learned by its module path: the name is an entry point, registered when the package is
+# (re)installed
+UAV_LEARNED = "games.uav.arbiters:uav_learned_arbiter"
 
 
 def fixed_observations(n: int = 40) -> np.ndarray:
@@ -85,9 +89,11 @@ def test_wrapper_plays_the_game_as_run_episode_does():
 
 
 def test_shipped_policy_fast_forward_agrees_with_predict():
-    policy, meta = load_policy(str(SHIPPED), (SHIPPED / "policy.pt").stat().st_mtime)
+    policy, meta = load_policy(str(LEARNED_POLICY),
+                               (LEARNED_POLICY / "policy.pt").stat().st_mtime)
     assert meta["algo"] == "recurrent-ppo" and meta["game_args"]["n_f"] == 5
-    arbiter = LearnedArbiter()
+    arbiter = uav_learned_arbiter()
+    assert arbiter.name == "uav-learned" and arbiter.path == str(LEARNED_POLICY)
     obs = fixed_observations()
     fast = np.argmax(arbiter.net.sequence(obs), axis=1)
     state, start, slow = None, np.ones(1, dtype=bool), []
@@ -100,7 +106,7 @@ def test_shipped_policy_fast_forward_agrees_with_predict():
 
 def test_shipped_policy_plays_uav(capsys):
     code = main(["play", "uav", "--op", "human_0=uav-human", "--op", "auto_0=uav-auto",
-                 "--arbiter", "learned-arbiter", "--game-arg", "n_f=5", "--games", "5",
+                 "--arbiter", UAV_LEARNED, "--game-arg", "n_f=5", "--games", "5",
                  "--no-record", "--no-progress", "--json"])
     assert code == 0
     summary = json.loads(capsys.readouterr().out)
@@ -109,7 +115,7 @@ def test_shipped_policy_plays_uav(capsys):
 
 def test_learned_arbiter_in_the_figure6_tournament(tmp_path, capsys):
     config = tomllib.loads((ROOT / "games/uav/configs/uav_figure6.toml").read_text())
-    config["arbiters"]["learned"] = {"name": "learned-arbiter"}
+    config["arbiters"]["learned"] = {"name": UAV_LEARNED}
     config["sweep"]["n_f"] = [5]
     path = tmp_path / "uav_learned.toml"
     path.write_text(tomli_w.dumps(config))
@@ -120,6 +126,16 @@ def test_learned_arbiter_in_the_figure6_tournament(tmp_path, capsys):
     rows = rows["rows"] if isinstance(rows, dict) else rows
     learned = [r for r in rows if r["arbiter"] == "learned"]
     assert len(learned) == 1 and learned[0]["runs"] == 3 and learned[0]["mean"] > 0
+
+
+def test_learned_arbiter_without_a_path_is_one_line(capsys):
+    with pytest.raises(ParameterError, match="learned-arbiter needs path=DIR"):
+        LearnedArbiter()
+    args = ["play", "uav", "--op", "human_0=uav-human", "--op", "auto_0=uav-auto",
+            "--arbiter", "learned-arbiter", "--games", "1", "--no-record", "--no-progress"]
+    assert main(args) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "needs path=DIR" in err[0] and "uav-learned" in err[0]
 
 
 def test_user_errors_are_one_line(tmp_path, capsys):

@@ -1,6 +1,7 @@
 """The UAV game's model-based arbiters: thin factories of a ``BeliefArbiter`` on the UAV
 SA-MOMDP (``games.uav.model``, built from the game's parameters), plus what is truly UAV
-specific: Feng et al.'s counter-MDP policy, the exact belief DP and the UAV rollouts.
+specific: Feng et al.'s counter-MDP policy, the exact belief DP and the UAV rollouts; and
+``uav-learned``, the learned arbiter with the policy shipped in ``games/uav/learned_policy/``.
 
 Every factory takes the game's parameters (``game_params``, what ``play`` and tournaments
 pass) so that it plans on the world the game simulates; models and solutions are built once
@@ -11,6 +12,7 @@ for ``uav-pomcp`` every ``planners.pomcp.POMCP`` option).
 from __future__ import annotations
 
 from functools import lru_cache
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -29,6 +31,7 @@ from games.uav.model import (
 )
 from planners.baselines import AlwaysArbiter, RandomArbiter
 from planners.belief_arbiter import BeliefArbiter, bayes, truth
+from planners.learned_arbiter import LearnedArbiter
 from planners.policies import ExactPolicy, Policy, POMCPPolicy, QMDPPolicy
 from planners.rollout import TableRollout, oracle_rollout
 from planners.value_iteration import VIResult, fully_observable_values, value_iteration
@@ -225,6 +228,20 @@ def uav_oracle_arbiter(game_params: dict | UAVParams | None = None) -> BeliefArb
     """An upper bound: the true fatigue (the attached game's ``current_profiles()``) and the
     optimal policy of the MDP over (x, fatigue)."""
     return _uav("uav-oracle", game_params, QMDPPolicy(), truth())
+
+
+# The shipped learned policy: RecurrentPPO on the default map at n_f = 5 (docs/learned_arbiter.md).
+LEARNED_POLICY = Path(__file__).with_name("learned_policy")
+
+
+def uav_learned_arbiter(game_params: dict | None = None, *,
+                        path: str | Path = LEARNED_POLICY) -> LearnedArbiter:
+    """The learned (RL) arbiter with the UAV policy shipped for n_f = 5.
+
+    ``path``: another policy folder written by ``coop-sa train-arbiter``."""
+    arbiter = LearnedArbiter(path=str(path), game_params=game_params)
+    arbiter.name = "uav-learned"
+    return arbiter
 
 
 def always_human(game_params: dict | None = None) -> Arbiter:

@@ -1,1 +1,0 @@
-"""Policies shipped with coop-sa (read by planners.learned_arbiter)."""
