@@ -22,7 +22,7 @@ import numpy as np
 from coop_sa.errors import ParameterError, PluginError
 from coop_sa.play.agents import Arbiter
 from coop_sa.play.arbiter_env import ObservationEncoder, arbiter_box, encoded_size
-from coop_sa.play.episode import ARBITER
+from coop_sa.play.contract import ARBITER
 
 # The shipped policy: UAV, default map, n_f = 5 (docs/learned_arbiter.md says how it was made).
 SHIPPED = Path(__file__).parent / "learned_policies" / "uav_nf5"

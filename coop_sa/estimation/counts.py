@@ -29,7 +29,7 @@ from coop_sa.estimation.dynamics import ProfileDynamics, dirichlet_rows, from_la
 from coop_sa.formalism.operator_model import OperatorModel
 from coop_sa.formalism.sa_system import SASystem
 from coop_sa.play.agents import operator_of
-from coop_sa.play.episode import ARBITER
+from coop_sa.play.contract import ARBITER
 from coop_sa.recording.reader import EpisodeLog
 
 DEFAULT_PRIOR = 0.5

@@ -23,7 +23,8 @@ import numpy as np
 from gymnasium import spaces
 
 from coop_sa.errors import ParameterError
-from coop_sa.play.episode import ARBITER, identity_options, policy_rngs
+from coop_sa.play.contract import ARBITER
+from coop_sa.play.episode import identity_options, policy_rngs
 
 
 def arbiter_box(env: Any) -> spaces.Box:

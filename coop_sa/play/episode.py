@@ -25,8 +25,7 @@ import numpy as np
 
 from coop_sa.errors import CoopSAError, PluginError, SessionAborted, raised_at
 from coop_sa.play.agents import Arbiter, OperatorPolicy
-
-ARBITER = "arbiter_0"
+from coop_sa.play.contract import ARBITER
 
 
 @dataclass

@@ -21,7 +21,7 @@ from mcap.reader import NonSeekingReader
 from mcap.records import Channel, Message
 
 from coop_sa.play.agents import operator_of
-from coop_sa.play.episode import ARBITER
+from coop_sa.play.contract import ARBITER
 from coop_sa.play.provenance import episode_id
 from coop_sa.recording.format import FORMAT, LEAN_FORMATS, OLD_FORMATS, LogError
 from coop_sa.recording.mcap_writer import FOOTER_SIZE, MAGIC

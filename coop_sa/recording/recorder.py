@@ -51,7 +51,8 @@ from typing import Any
 
 from coop_sa.errors import CoopSAError, SessionAborted
 from coop_sa.play.agents import Arbiter, OperatorPolicy, operator_of
-from coop_sa.play.episode import ARBITER, EpisodeResult, Step, run_episode
+from coop_sa.play.contract import ARBITER
+from coop_sa.play.episode import EpisodeResult, Step, run_episode
 from coop_sa.play.provenance import built_from, code_version, episode_id, players_key
 from coop_sa.recording.format import FORMAT, PROFILE, dumps, serialised_schemas
 from coop_sa.recording.mcap_file import EpisodeFile, free_name

@@ -21,7 +21,7 @@ import numpy as np
 from coop_sa.errors import CoopSAError, PluginError, raised_at
 from coop_sa.play import registry
 from coop_sa.play.agents import Arbiter
-from coop_sa.play.episode import ARBITER
+from coop_sa.play.contract import ARBITER
 from coop_sa.recording.recorder import EpisodeRecorder, run_recorded
 from coop_sa.tournament.config import PlayerSpec, TournamentConfig, load_config
 from coop_sa.tournament.files import FileBundle

@@ -15,7 +15,7 @@ from typing import Any
 import numpy as np
 
 from coop_sa.errors import CoopSAError, ParameterError, PluginError
-from coop_sa.play.episode import ARBITER
+from coop_sa.play.contract import ARBITER
 from coop_sa.view.panel import PanelState, compose, draw_panel
 
 FORMATS = (".gif", ".mp4")
