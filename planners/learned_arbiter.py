@@ -22,7 +22,7 @@ import numpy as np
 from coop_sa.errors import ParameterError, PluginError
 from coop_sa.play.agents import Arbiter
 from coop_sa.play.arbiter_env import ObservationEncoder, arbiter_box, encoded_size
-from coop_sa.play.episode import ARBITER
+from coop_sa.play.contract import ARBITER
 
 POLICY_FILE, META_FILE = "policy.pt", "arbiter.json"
 RECURRENT = {"recurrent-ppo"}
