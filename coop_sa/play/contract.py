@@ -52,8 +52,10 @@ class EpisodeInfo(Protocol):
     """Results of the episode (score, petrol, pigs), recorded at reset and at the end."""
 
     def episode_info(self) -> dict[str, Any]:
-        """JSON-able results so far; a tournament's ``metric`` is one of its keys. Called
-        after the reset and after the last step."""
+        """JSON-able results so far; a tournament's ``metric`` is one of its keys, and the
+        game's own ``metadata["metric"]`` (the UAV's ``"petrol"``) names the one ``coop-sa
+        play`` reports (``coop_sa.play.metric``). Called after the reset and after the last
+        step."""
         ...
 
 

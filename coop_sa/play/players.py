@@ -15,14 +15,22 @@ from typing import Any
 
 import numpy as np
 
-from coop_sa.play.episode import identity_options
-
 # The salt of the player draws of a run whose episodes have seeds SEED, SEED+1, ...: the
 # draws come from SeedSequence([SEED, PLAYER_SALT]), a stream of their own, so drawing the
 # players never shifts any episode's own randomness (each episode seed seeds the game and
 # the agents), and the same first seed draws the same players in every command. Any fixed
 # number would do; this one (the 1000th prime) is what the recorded runs used.
 PLAYER_SALT = 7919
+
+
+def identity_options(operators: Mapping[str, Any], players: Mapping[str, str]) -> dict[str, Any]:
+    """The reset option telling a game (Angry Birds) the true identity of its ``unknown_0``:
+    that policy's ``profile`` if it has one, else the name it was drawn as; none for a game
+    without that agent."""
+    if "unknown_0" not in players:
+        return {}
+    return {"unknown_identity": getattr(operators["unknown_0"], "profile", None)
+            or players["unknown_0"]}
 
 
 @dataclass(frozen=True)
