@@ -1,7 +1,9 @@
 """``learned-arbiter``: an arbiter that plays a policy trained by ``coop-sa train-arbiter``.
 
-A policy folder holds ``policy.pt`` (a Stable-Baselines3 / sb3-contrib policy network) and
-``arbiter.json`` (the algorithm, the game and game arguments it was trained on). The arbiter
+A policy folder holds ``policy.pt`` (the weights of a Stable-Baselines3 / sb3-contrib policy
+network) and ``arbiter.json`` (the algorithm, the game and game arguments it was trained on,
+and the network's shape); it is opened without unpickling anything
+(``planners.policy_files``). The arbiter
 sees what the policy saw in training: the game's own arbiter observation, encoded as
 ``coop_sa.play.arbiter_env`` does; it reads it from the game it is attached to (``attach(env)``,
 which ``run_episode`` and tournaments call), not the abstract-state label the ``Arbiter``
@@ -11,80 +13,29 @@ the history, which the belief depends on).
 
 from __future__ import annotations
 
-import importlib
-import json
-from functools import lru_cache
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from coop_sa.errors import ParameterError, PluginError
+from coop_sa.errors import ParameterError
 from coop_sa.play.agents import Arbiter
 from coop_sa.play.arbiter_env import ObservationEncoder, arbiter_box, encoded_size
 from coop_sa.play.contract import ARBITER
+from planners.policy_files import POLICY_FILE, load_policy, rl_import
 
-POLICY_FILE, META_FILE = "policy.pt", "arbiter.json"
 RECURRENT = {"recurrent-ppo"}
-
-
-def _rl_import(what: str):
-    try:
-        return importlib.import_module(what)
-    except ImportError as exc:  # pragma: no cover - the rl extra is part of make install
-        raise PluginError(f"the learned arbiter needs the rl extra (pip install "
-                          f"'coop-sa[rl]'): {exc}") from None
 
 
 def algorithm_class(algo: str):
     """The library's algorithm class behind an ``--algo`` name."""
     if algo == "recurrent-ppo":
-        return _rl_import("sb3_contrib").RecurrentPPO
-    sb3 = _rl_import("stable_baselines3")
+        return rl_import("sb3_contrib").RecurrentPPO
+    sb3 = rl_import("stable_baselines3")
     classes = {"ppo": sb3.PPO, "dqn": sb3.DQN}
     if algo not in classes:
         raise ParameterError(f"unknown algorithm {algo!r}; choose recurrent-ppo, ppo or dqn")
     return classes[algo]
-
-
-def policy_class(algo: str):
-    """The class of the network an algorithm trains (what a policy file holds)."""
-    if algo == "recurrent-ppo":
-        return _rl_import("sb3_contrib.common.recurrent.policies").RecurrentActorCriticPolicy
-    if algo == "ppo":
-        return _rl_import("stable_baselines3.common.policies").ActorCriticPolicy
-    if algo == "dqn":
-        return _rl_import("stable_baselines3.dqn.policies").DQNPolicy
-    raise ParameterError(f"unknown algorithm {algo!r}; choose recurrent-ppo, ppo or dqn")
-
-
-@lru_cache(maxsize=8)
-def load_policy(path: str, mtime: float) -> tuple[Any, dict]:
-    """The network and metadata of a policy folder (cached per process until it changes)."""
-    folder = Path(path)
-    meta_path, policy_path = folder / META_FILE, folder / POLICY_FILE
-    if not meta_path.is_file() or not policy_path.is_file():
-        raise ParameterError(f"{folder}: not a policy folder (needs {META_FILE} and "
-                             f"{POLICY_FILE}; make one with coop-sa train-arbiter)")
-    try:
-        meta = json.loads(meta_path.read_text())
-        algo = meta["algo"]
-    except (json.JSONDecodeError, KeyError, TypeError) as exc:
-        raise ParameterError(f"{meta_path}: bad policy metadata: {exc}") from None
-    import torch
-
-    torch.set_num_threads(1)   # one small network per decision: threads only add overhead
-    try:
-        # SB3's policy.save format; RecurrentActorCriticPolicy does not store its LSTM
-        # size among the constructor arguments, so the saved policy_kwargs are put back.
-        saved = torch.load(str(policy_path), map_location="cpu", weights_only=False)
-        kwargs = meta.get("hyperparameters", {}).get("policy_kwargs", {})
-        policy = policy_class(algo)(**{**saved["data"], **kwargs})
-        policy.load_state_dict(saved["state_dict"])
-    except (ValueError, KeyError, RuntimeError, OSError, EOFError, TypeError) as exc:
-        raise ParameterError(f"{policy_path}: cannot load the {algo} policy: {exc}") from None
-    policy.set_training_mode(False)
-    return policy, meta
 
 
 class GreedyNet:

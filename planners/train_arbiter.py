@@ -25,7 +25,12 @@ from coop_sa.play import registry
 from coop_sa.play.arbiter_env import ArbiterEnv
 from coop_sa.play.episode import run_episode
 from coop_sa.play.players import draw_players, player_rng
-from planners.learned_arbiter import META_FILE, POLICY_FILE, LearnedArbiter, algorithm_class
+from planners.learned_arbiter import LearnedArbiter, algorithm_class
+from planners.policy_files import (
+    POLICY_FILE,
+    convert_policy,  # noqa: F401 - what --convert runs
+    save_policy,
+)
 
 ALGOS = ("recurrent-ppo", "ppo", "dqn")
 N_ENVS = 8
@@ -143,11 +148,10 @@ def train(config: TrainConfig, progress: bool = True) -> dict[str, Any]:
     start, cpu = time.perf_counter(), time.process_time()
     model.learn(total_timesteps=config.steps, callback=callback)
     wall, cpu = time.perf_counter() - start, time.process_time() - cpu
-    model.policy.save(str(out / POLICY_FILE))   # the network only: no optimiser state
     meta = {"algo": config.algo, "game": config.game, "game_args": config.game_args,
             "operators": config.operators, "steps": config.steps, "seed": config.seed,
             "reward_scale": scale, "hyperparameters": hyperparameters(config.algo)}
-    (out / META_FILE).write_text(json.dumps(meta, indent=2) + "\n")
+    save_policy(out, model.policy, meta)   # weights and JSON: no pickle, no optimiser state
     curve = np.array(callback.curve, dtype=np.float64).reshape(-1, 2)
     np.savetxt(out / "episodes.csv", curve, delimiter=",", header="step,return", comments="",
                fmt=["%d", "%.6g"])

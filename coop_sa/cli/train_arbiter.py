@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 
 from coop_sa.cli.play import _pairs, _value
+from coop_sa.errors import ParameterError
 from coop_sa.play import registry
 
 
@@ -16,7 +17,11 @@ def register(sub) -> None:
                     "the policy in DIR, evaluate it greedily next to reference arbiters, and "
                     "draw learning_curve.png. Play it with --arbiter learned-arbiter "
                     "--arbiter-arg path=DIR. See docs/learned_arbiter.md.")
-    p.add_argument("game", help="game name (uav, angry-birds, ...)")
+    p.add_argument("game", nargs="?", help="game name (uav, angry-birds, ...)")
+    p.add_argument("--convert", metavar="DIR", default=None,
+                   help="instead of training: rewrite a policy folder of the old format (a "
+                        "pickle, which can run code when opened: only for a folder you "
+                        "trust) as weights plus JSON, keeping the old file as policy.pt.old")
     p.add_argument("--algo", default="recurrent-ppo", choices=["recurrent-ppo", "ppo", "dqn"],
                    help="learning algorithm (default: recurrent-ppo, an LSTM policy)")
     p.add_argument("--steps", type=int, default=500_000,
@@ -45,6 +50,12 @@ def register(sub) -> None:
 
 def run(args) -> int:
     trainer = registry.resolve("planners", "train-arbiter")
+    if args.convert is not None:
+        print(f"converted {trainer.convert_policy(args.convert)}: weights in policy.pt, "
+              "the network in arbiter.json; the old file is policy.pt.old")
+        return 0
+    if args.game is None:
+        raise ParameterError("train-arbiter needs GAME (or --convert DIR)")
     operators = {agent: [n.strip() for n in names.split(",") if n.strip()]
                  for agent, names in _pairs(args.op, "--op")}
     config = trainer.TrainConfig(
