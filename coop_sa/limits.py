@@ -9,6 +9,7 @@ states) and far below what exhausts memory. They are documented in README.md ("L
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 from coop_sa.errors import CoopSAError, ParameterError
@@ -25,6 +26,7 @@ MAX_MODEL_SIZE = 10_000_000            # observable states x hidden states x act
 MAX_HORIZON = 1_000_000                # a planning horizon
 MAX_SEED = 2**63 - 1                   # seeds are non-negative 64-bit integers
 MAX_GENERATED_LEVELS = 1_000_000       # procedural levels in one pool (made lazily)
+MAX_NAME_CHARS = 100                   # a name that becomes part of a file or folder name
 
 
 def read_user_text(path: str | Path, what: str, limit: int,
@@ -49,6 +51,26 @@ def read_user_text(path: str | Path, what: str, limit: int,
         label = encoding.upper().removesuffix("-SIG")
         raise error(f"{path}: the {what} is not {label} text (byte {exc.start} "
                     f"is 0x{data[exc.start]:02x})") from None
+
+
+_SAFE_NAME = re.compile(rf"[A-Za-z0-9][A-Za-z0-9._-]{{0,{MAX_NAME_CHARS - 1}}}")
+
+
+def check_name(value: object, what: str, error: type[CoopSAError] = ParameterError) -> str:
+    """A name that becomes part of a path (a tournament's name): letters, digits, ``.``,
+    ``_`` and ``-``, starting with a letter or digit, at most ``MAX_NAME_CHARS``. So it can
+    be neither absolute nor ``..`` nor hold a separator, and no shell or file system
+    misreads it: a file is never written, nor deleted, outside the folder the user named."""
+    if not isinstance(value, str) or not _SAFE_NAME.fullmatch(value):
+        raise error(f"{what} {value!r} cannot be used in a file name: use 1-{MAX_NAME_CHARS} "
+                    "letters, digits, '.', '_' or '-', starting with a letter or digit")
+    return value
+
+
+def safe_name(text: str) -> str:
+    """``text`` made into a name ``check_name`` accepts (for defaults such as a file's stem)."""
+    name = re.sub(r"[^A-Za-z0-9._-]+", "-", text).lstrip("._-")[:MAX_NAME_CHARS]
+    return name or "unnamed"
 
 
 def check_integer(value: object, name: str, minimum: int, maximum: int,

@@ -18,7 +18,7 @@ from typing import Any
 
 from coop_sa.errors import SpecError
 from coop_sa.formalism.spec import check_keys, expect_table
-from coop_sa.limits import MAX_SPEC_BYTES, read_user_text
+from coop_sa.limits import MAX_SPEC_BYTES, check_name, read_user_text, safe_name
 from coop_sa.play import registry
 
 _TOP_KEYS = {"name", "description", "game", "game_params", "sweep", "operators", "arbiters",
@@ -178,9 +178,10 @@ def _read_raw(path_or_dict: str | Path | dict[str, Any],
 
 def _name_and_game(raw: dict[str, Any], src: str) -> tuple[str, str]:
     """The tournament's name (default: the file's stem) and its game, resolved now."""
-    name = raw.get("name", Path(src).stem if src != "<config>" else "tournament")
-    if not isinstance(name, str) or not name:
-        raise SpecError(f"{src}: 'name' must be a non-empty string, got {name!r}")
+    if "name" in raw:   # it names the recordings' folder: nothing outside it is touched
+        name = check_name(raw["name"], f"{src}: 'name'", SpecError)
+    else:
+        name = safe_name(Path(src).stem) if src != "<config>" else "tournament"
     if "game" not in raw:
         raise SpecError(f"{src}: missing 'game' (a registry name or package.module:Name)")
     game = raw["game"]
