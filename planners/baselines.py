@@ -20,8 +20,8 @@ class AlwaysArbiter(Arbiter):
     """Always puts operator ``index`` in control (or the first allowed one if masked out)."""
 
     def __init__(self, index: int = 0):
-        if index < 0:
-            raise ParameterError(f"operator index must be >= 0, got {index}")
+        if isinstance(index, bool) or not isinstance(index, int) or index < 0:
+            raise ParameterError(f"operator index must be an integer >= 0, got {index!r}")
         self.index = index
         self.name = f"always-{index}"
 

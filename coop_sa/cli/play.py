@@ -80,11 +80,26 @@ def register(sub) -> None:
     p.set_defaults(func=run, record_per="run")
 
 
-def _value(text: str) -> Any:
+def _value(text: str, what: str = "") -> Any:
+    """A KEY=VALUE flag's value: JSON if it parses (numbers, true, lists), else the text.
+    NaN and infinities are refused (JSON's ``NaN``/``Infinity`` would otherwise pass)."""
     try:
-        return json.loads(text)
+        value = json.loads(text)
     except json.JSONDecodeError:
         return text
+    if not _finite(value):
+        raise ParameterError(f"{what or 'value'} {text!r}: numbers must be finite")
+    return value
+
+
+def _finite(value: Any) -> bool:
+    if isinstance(value, float):
+        return math.isfinite(value)
+    if isinstance(value, list):
+        return all(_finite(v) for v in value)
+    if isinstance(value, dict):
+        return all(_finite(v) for v in value.values())
+    return True
 
 
 def _pairs(items: list[str], what: str) -> list[tuple[str, str]]:
@@ -170,7 +185,7 @@ def _pools(args, agents: list[str], choices: dict[str, list[str]],
         if not dot or agent not in op_kwargs:
             raise ParameterError(f"--op-arg {key!r}: expected AGENT.KEY with AGENT one of "
                                  f"{', '.join(agents)}")
-        op_kwargs[agent][arg] = _value(value)
+        op_kwargs[agent][arg] = _value(value, f"--op-arg {agent}.{arg}")
     built = {a: {n: registry.build("operators", n, op_kwargs[a], game_kwargs)
                  for n in choices[a]} for a in agents}
     return {a: [built[a][n] for n in choices[a]] for a in agents}
@@ -183,7 +198,7 @@ def run(args) -> int:
         raise ParameterError(f"--games must be >= 1, got {args.games}")
     if os.getcwd() not in sys.path:    # a user's own module:Class may sit in the cwd
         sys.path.append(os.getcwd())
-    game_kwargs = {k: _value(v) for k, v in _pairs(args.game_arg, "--game-arg")}
+    game_kwargs = {k: _value(v, f"--game-arg {k}") for k, v in _pairs(args.game_arg, "--game-arg")}
     if args.level:
         game_kwargs["level"] = args.level
     if args.level_set:
@@ -193,7 +208,8 @@ def run(args) -> int:
     env = registry.build("games", args.game, {**game_kwargs, **view})
     agents = list(env.possible_agents)
     pools = _pools(args, agents[1:], choices, game_kwargs)
-    arbiter_kwargs = {k: _value(v) for k, v in _pairs(args.arbiter_arg, "--arbiter-arg")}
+    arbiter_kwargs = {k: _value(v, f"--arbiter-arg {k}")
+                      for k, v in _pairs(args.arbiter_arg, "--arbiter-arg")}
     arbiter = registry.build("arbiters", args.arbiter, arbiter_kwargs, game_kwargs)
     recorder = recorder_from_args(args, game=args.game, game_args=game_kwargs,
                                   meta={"command": "play"})

@@ -60,7 +60,7 @@ def run(args) -> int:
                  for agent, names in _pairs(args.op, "--op")}
     config = trainer.TrainConfig(
         game=args.game, out=args.out, algo=args.algo, steps=args.steps, seed=args.seed,
-        game_args={k: _value(v) for k, v in _pairs(args.game_arg, "--game-arg")},
+        game_args={k: _value(v, f"--game-arg {k}") for k, v in _pairs(args.game_arg, "--game-arg")},
         operators=operators, references=args.reference, reward_scale=args.reward_scale,
         eval_episodes=args.eval_episodes)
     summary = trainer.train(config, progress=not args.no_progress)

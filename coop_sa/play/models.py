@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 from coop_sa.errors import ParameterError, SpecError
@@ -35,6 +36,8 @@ def parse_params(pairs: list[str] | None, strings: tuple[str, ...] = ()
             out[name] = int(value) if value.strip().lstrip("-").isdigit() else float(value)
         except ValueError:
             raise ParameterError(f"--param {name}: {value!r} is not a number") from None
+        if not math.isfinite(out[name]):
+            raise ParameterError(f"--param {name}: {value!r} is not a finite number")
     return out
 
 

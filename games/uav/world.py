@@ -26,10 +26,14 @@ NORMAL, FATIGUED = 0, 1
 FATIGUE_LABELS = ("normal", "fatigued")
 
 
+MAX_N_F = 1000   # Feng et al.'s MDP counts human steps up to n_f: (n_f + 1)^2 tables
+
+
 def fatigue_probability(n_f: float) -> float:
-    """p = 1 - 0.5^(1/n_f): after n_f human steps the human is fatigued with probability 0.5."""
-    if not n_f > 0:
-        raise ParameterError(f"n_f must be > 0, got {n_f}")
+    """p = 1 - 0.5^(1/n_f): after n_f human steps the human is fatigued with probability 0.5.
+    ``n_f`` must be a number in (0, MAX_N_F] (not a bool, not NaN or infinite)."""
+    if isinstance(n_f, bool) or not isinstance(n_f, int | float) or not 0 < n_f <= MAX_N_F:
+        raise ParameterError(f"n_f must be a number in (0, {MAX_N_F}], got {n_f!r}")
     return 1.0 - 0.5 ** (1.0 / n_f)
 
 
