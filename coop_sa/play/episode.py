@@ -25,8 +25,7 @@ import numpy as np
 
 from coop_sa.errors import CoopSAError, PluginError, SessionAborted, raised_at
 from coop_sa.play.agents import Arbiter, OperatorPolicy
-
-ARBITER = "arbiter_0"
+from coop_sa.play.contract import ARBITER
 
 
 @dataclass
@@ -60,16 +59,6 @@ def policy_rngs(seed: int, agents: list[str]) -> dict[str, np.random.Generator]:
     draws, whatever the other agents do)."""
     children = np.random.SeedSequence(seed).spawn(len(agents))
     return {a: np.random.default_rng(c) for a, c in zip(agents, children, strict=True)}
-
-
-def identity_options(operators: dict[str, Any], players: dict[str, str]) -> dict[str, Any]:
-    """The reset option telling a game (Angry Birds) the true identity of its ``unknown_0``:
-    that policy's ``profile`` if it has one, else the name it was drawn as; none for a game
-    without that agent."""
-    if "unknown_0" not in players:
-        return {}
-    return {"unknown_identity": getattr(operators["unknown_0"], "profile", None)
-            or players["unknown_0"]}
 
 
 def _plugin(agent: str, plugin: Any) -> str:
