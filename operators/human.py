@@ -5,7 +5,8 @@ Why operators: a person then plugs in wherever a policy does (``--unknown human-
 about them from what they do. Each reads its input from the game's own window
 (``render_mode="human"``, ``coop_sa.view.window``), which ``coop-sa play`` opens when a person
 plays; while it waits the window keeps drawing at its steady frame rate, with the side panel
-and a one-line hint. The window title says "your turn" while a person is to act.
+(the arbiter's belief, as the episode's events left it) and a one-line hint. The window
+title says "your turn" while a person is to act.
 """
 
 from __future__ import annotations
@@ -46,11 +47,12 @@ def _clip_pull(sling: tuple[float, float], at: tuple[float, float]) -> tuple[flo
 
 
 class _Person(OperatorPolicy):
-    """What both person-operators share: the game's window, handed over by ``attach``."""
+    """What both person-operators share: the game whose window they play in, handed over by
+    ``attach_window`` (``coop_sa.play.episode.run_episode`` calls it after each reset)."""
 
     needs_window = True
 
-    def attach(self, env: Any) -> None:
+    def attach_window(self, env: Any) -> None:
         base = env.unwrapped
         if getattr(base, "render_mode", None) != "human":
             raise ParameterError(f"{self.name} needs the game's window: build the game with "

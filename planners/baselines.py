@@ -30,7 +30,7 @@ class AlwaysArbiter(Arbiter):
         if self.index >= n_operators:
             raise ParameterError(f"{self.name}: the game has only {n_operators} operators")
 
-    def act(self, observation, mask=None) -> int:
+    def act(self, state, mask=None) -> int:
         allowed = _allowed(mask, self.n_operators)
         return self.index if self.index in allowed else int(allowed[0])
 
@@ -40,7 +40,7 @@ class RandomArbiter(Arbiter):
 
     name = "random"
 
-    def act(self, observation, mask=None) -> int:
+    def act(self, state, mask=None) -> int:
         allowed = _allowed(mask, self.n_operators)
         return int(self.rng.choice(allowed))
 
@@ -54,7 +54,7 @@ class AlternateArbiter(Arbiter):
         super().reset(rng, n_operators)
         self.turn = 0
 
-    def act(self, observation, mask=None) -> int:
+    def act(self, state, mask=None) -> int:
         allowed = _allowed(mask, self.n_operators)
         choice = self.turn % self.n_operators
         self.turn += 1

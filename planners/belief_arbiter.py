@@ -7,10 +7,11 @@ respect the action mask) and differs only in how it picks an action from (x, bel
 
 * the **model** is a ``TabularMOMDP`` from a game's model factory (a spec file, an
   ``SASystem``, the UAV parameters), or, when none is given, the ``SASystem`` the game
-  exposes as ``.system`` at ``attach(env)``;
+  offers (``GameFacts.system``, given to ``setup``);
 * the **updater** is ``coop_sa.formalism.belief.BeliefUpdater`` (exact Bayes, the one update of the
   code base, with its rule for observations the model calls impossible), or, for the
-  oracle, ``TrueProfiles``, which reads the game's true profiles;
+  oracle (``OracleArbiter``, the one arbiter here that reads the world), ``TrueProfiles``,
+  which reads the game's true profiles;
 * the **policy** (``planners.policies``) maps (x, belief, t) to a model action.
 
 Built-in arbiter names are thin factories over these parts (``planners.model_arbiters`` for
@@ -29,15 +30,16 @@ from coop_sa.errors import ParameterError
 from coop_sa.formalism.belief import MISMATCH_RULES, BeliefUpdater
 from coop_sa.formalism.momdp import TabularMOMDP
 from coop_sa.formalism.sa_system import SASystem
-from coop_sa.play.agents import Arbiter, operator_of
+from coop_sa.play.agents import Arbiter, GameFacts, operator_of
 from planners.model_sources import composed
 from planners.policies import Policy
 
 
 class TrueProfiles:
     """The oracle's "updater": the belief is the truth, read from the game's
-    ``current_profiles()`` after ``attach(env)`` (or from ``profiles={operator: profile}``
-    for hosts that do not attach; the game's answer wins where it has one)."""
+    ``current_profiles()`` after ``attach_privileged(env)`` (or from ``profiles={operator:
+    profile}`` for hosts that do not hand the game over; the game's answer wins where it
+    has one)."""
 
     mismatches = 0
 
@@ -46,7 +48,7 @@ class TrueProfiles:
         self.profiles = dict(profiles or {})
         self.env = None
 
-    def attach(self, env) -> None:
+    def attach_privileged(self, env) -> None:
         self.env = getattr(env, "unwrapped", env)
 
     def reset(self, belief: np.ndarray | None = None) -> None:
@@ -72,8 +74,8 @@ class TrueProfiles:
         if missing:
             raise ParameterError(f"oracle: the game does not tell the true profile of hidden "
                                  f"operator(s) {missing} (current_profiles() gave "
-                                 f"{profiles}); attach(env) to a game that knows, or give "
-                                 "profiles={operator: profile}")
+                                 f"{profiles}); attach_privileged(env) to a game that knows, "
+                                 "or give profiles={operator: profile}")
         label = ",".join(f"{op}={profiles[op]}" for op in ops)
         if label not in m.hidden_labels:
             raise ParameterError(f"oracle: true profiles {label!r} are not among the model's "
@@ -83,11 +85,6 @@ class TrueProfiles:
 
 Updater = BeliefUpdater | TrueProfiles
 UpdaterFactory = Callable[[TabularMOMDP], Updater]
-
-
-def truth(profiles: dict | None = None) -> UpdaterFactory:
-    """The oracle's updater: the game's true profiles (``TrueProfiles``)."""
-    return partial(TrueProfiles, profiles=profiles)
 
 
 def bayes(on_mismatch: str = "predict") -> UpdaterFactory:
@@ -101,10 +98,10 @@ def bayes(on_mismatch: str = "predict") -> UpdaterFactory:
 class BeliefArbiter(Arbiter):
     """A model, a belief updater and a policy, behind the ``coop_sa.play.agents.Arbiter`` interface.
 
-    ``model`` may be None: it is then taken from the game at ``attach(env)`` (its ``.system``).
-    ``updater`` makes the updater once the model is known (default: exact Bayes, mismatch
-    rule ``predict``). Operators are matched by name: the game's agents (``known_0`` ->
-    ``known``) are mapped to the model's actions at ``attach``; without a match the game's
+    ``model`` may be None: it is then taken from the game at ``setup`` (the SASystem it
+    offers). ``updater`` makes the updater once the model is known (default: exact Bayes,
+    mismatch rule ``predict``). Operators are matched by name: the game's agents (``known_0``
+    -> ``known``) are mapped to the model's actions at ``setup``; without a match the game's
     operator i is the model's action i. ``model_mismatches`` counts this episode's
     observations of probability 0 (recorded in the episode's info).
     """
@@ -130,17 +127,14 @@ class BeliefArbiter(Arbiter):
         self.x = model.x0
 
     # the game ------------------------------------------------------------------------------
-    def attach(self, env) -> None:
-        """Take the model from the game if none was given; match operators by name; hand the
-        game to an updater that reads the truth (the oracle's)."""
+    def setup(self, game: GameFacts) -> None:
+        """Take the model from the game if none was given; match operators by name."""
         if self.model is None:
-            game_system = getattr(getattr(env, "unwrapped", env), "system", None)
-            if not isinstance(game_system, SASystem):
+            if not isinstance(game.system, SASystem):
                 raise ParameterError(f"{self.name}: no model; give spec=PATH (a TOML model "
                                      "spec), or play a game that exposes its SASystem")
-            self._use(game_system, composed(game_system))
-        agents = list(getattr(env, "possible_agents", []))[1:]
-        names = [operator_of(a) for a in agents]
+            self._use(game.system, composed(game.system))
+        names = [operator_of(a) for a in game.operators]
         labels = list(self.model.action_labels)
         if sorted(names) == sorted(labels):
             self.to_model = [labels.index(n) for n in names]
@@ -149,8 +143,6 @@ class BeliefArbiter(Arbiter):
         else:
             raise ParameterError(f"{self.name}: the game has operators {names}, the model "
                                  f"{labels}")
-        if hasattr(self.updater, "attach"):
-            self.updater.attach(env)
 
     def reset(self, rng: np.random.Generator, n_operators: int) -> None:
         super().reset(rng, n_operators)
@@ -167,11 +159,11 @@ class BeliefArbiter(Arbiter):
         self.policy.reset(self.x, self.updater.reset(), rng)
 
     # decisions -----------------------------------------------------------------------------
-    def x_of(self, observation: Any) -> int:
-        return self.model.obs_index(str(observation))
+    def x_of(self, state: Any) -> int:
+        return self.model.obs_index(str(state))
 
-    def act(self, observation: Any, mask: np.ndarray | None = None) -> int:
-        self.x = self.x_of(observation)
+    def act(self, state: Any, mask: np.ndarray | None = None) -> int:
+        self.x = self.x_of(state)
         preferred, scores = self.policy.act(self.x, self.updater.belief, self.t)
         return self.pick(scores, int(preferred), mask)
 
@@ -186,8 +178,8 @@ class BeliefArbiter(Arbiter):
         q = np.nan_to_num(np.asarray(scores, dtype=float), nan=-np.inf)
         return self.to_game[max(allowed, key=lambda m: q[m])]
 
-    def observe(self, action: int, observation: Any) -> None:
-        a, x2 = self.to_model[int(action)], self.x_of(observation)
+    def observe(self, action: int, state: Any) -> None:
+        a, x2 = self.to_model[int(action)], self.x_of(state)
         before = self.updater.mismatches
         belief = self.updater.update(self.x, a, x2)
         self.policy.observe(a, x2, belief, self.updater.mismatches > before)
@@ -207,3 +199,23 @@ class BeliefArbiter(Arbiter):
             return None
         return {h: float(p) for h, p in zip(self.model.hidden_labels, self.updater.belief,
                                             strict=True)}
+
+
+class OracleArbiter(BeliefArbiter):
+    """A ``BeliefArbiter`` whose belief is the truth (``TrueProfiles``): an upper bound, and
+    the one arbiter here that reads the world. ``attach_privileged(env)`` (which
+    ``run_episode`` and tournament workers call after each reset) hands it the game whose
+    ``current_profiles()`` it reads; ``profiles={operator: profile}`` stands in for a host
+    that does not."""
+
+    def __init__(self, model: TabularMOMDP | None, policy: Policy, *,
+                 profiles: dict | None = None, system: SASystem | None = None,
+                 name: str = "oracle"):
+        super().__init__(model, policy, partial(TrueProfiles, profiles=profiles),
+                         system=system, name=name)
+
+    def attach_privileged(self, env) -> None:
+        """The game whose true profiles the belief is."""
+        if self.updater is None:
+            raise ParameterError(f"{self.name}: no model; give spec=PATH (a TOML model spec)")
+        self.updater.attach_privileged(env)

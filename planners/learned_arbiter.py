@@ -3,10 +3,11 @@
 A policy folder holds ``policy.pt`` (a Stable-Baselines3 / sb3-contrib policy network) and
 ``arbiter.json`` (the algorithm, the game and game arguments it was trained on). The arbiter
 sees what the policy saw in training: the game's own arbiter observation, encoded as
-``coop_sa.play.arbiter_env`` does; it reads it from the game it is attached to (``attach(env)``,
-which ``run_episode`` and tournaments call), not the abstract-state label the ``Arbiter``
-interface passes. A recurrent policy keeps its LSTM state through the episode (its memory of
-the history, which the belief depends on).
+``coop_sa.play.arbiter_env`` does. It sets ``reads_observation``, so ``run_episode`` (and so
+``play`` and tournaments) passes that observation to ``act`` beside the abstract-state label;
+the encoding is made at ``setup`` from the game's arbiter observation space. A recurrent
+policy keeps its LSTM state through the episode (its memory of the history, which the
+belief depends on).
 """
 
 from __future__ import annotations
@@ -20,9 +21,8 @@ from typing import Any
 import numpy as np
 
 from coop_sa.errors import ParameterError, PluginError
-from coop_sa.play.agents import Arbiter
+from coop_sa.play.agents import Arbiter, GameFacts
 from coop_sa.play.arbiter_env import ObservationEncoder, arbiter_box, encoded_size
-from coop_sa.play.contract import ARBITER
 
 # The shipped policy: UAV, default map, n_f = 5 (docs/learned_arbiter.md says how it was made).
 SHIPPED = Path(__file__).parent / "learned_policies" / "uav_nf5"
@@ -127,10 +127,11 @@ class LearnedArbiter(Arbiter):
     the most probable choice, so the arbiter itself draws nothing at random."""
 
     name = "learned-arbiter"
+    reads_observation = True
 
     def __init__(self, path: str | None = None, game_params: dict | None = None):
         # game_params: given by play and tournaments to every factory that takes it; the
-        # policy reads its game from the attached env instead
+        # policy learns its game's observation space at setup instead
         folder = Path(path) if path else SHIPPED
         policy = folder / POLICY_FILE
         self.path = str(folder)
@@ -138,13 +139,11 @@ class LearnedArbiter(Arbiter):
                                              if policy.exists() else 0.0)
         self.algo = self.meta["algo"]
         self.net = GreedyNet(self.policy, self.algo)
-        self._env = None
         self._encode: ObservationEncoder | None = None
 
-    def attach(self, env) -> None:
-        """The game whose arbiter observation the policy reads."""
-        self._env = env
-        box = arbiter_box(env)
+    def setup(self, game: GameFacts) -> None:
+        """The encoding of the game's arbiter observations, checked against the policy's."""
+        box = arbiter_box(game.observation_space)
         want = self.policy.observation_space.shape
         if (encoded_size(box),) != want:
             raise ParameterError(f"{self.name}: the policy in {self.path} was trained on "
@@ -154,17 +153,21 @@ class LearnedArbiter(Arbiter):
 
     def reset(self, rng, n_operators):
         super().reset(rng, n_operators)
-        if self._env is None:
-            raise ParameterError(f"{self.name} reads the game's arbiter observation: it must "
-                                 "be attached to the game (run_episode and tournaments do so)")
+        if self._encode is None:
+            raise ParameterError(f"{self.name} reads the game's arbiter observation: its "
+                                 "host must call setup(game) first (run_episode does)")
         if n_operators != self.policy.action_space.n:
             raise ParameterError(f"{self.name}: the policy chooses among "
                                  f"{self.policy.action_space.n} operators, the game has "
                                  f"{n_operators}")
         self.net.start()
 
-    def act(self, observation, mask=None) -> int:
-        scores = self.net.scores(self._encode(self._env.observe(ARBITER)))
+    def act(self, state, mask=None, observation=None) -> int:
+        if observation is None:
+            raise ParameterError(f"{self.name} reads the game's arbiter observation: its host "
+                                 "must pass act(state, mask, observation=...) (run_episode "
+                                 "does, as reads_observation asks)")
+        scores = self.net.scores(self._encode(observation))
         if mask is not None and np.any(mask):
             scores = np.where(np.asarray(mask) > 0, scores, -np.inf)
         return int(np.argmax(scores))

@@ -4,7 +4,7 @@ thin factories of a ``BeliefArbiter`` (model, updater, policy) for any game whos
 
 The model is ``spec=PATH`` (a TOML spec of ``coop_sa.formalism.spec``), ``system=`` (an
 ``SASystem``) or ``model=`` (a ``TabularMOMDP``); without them the game parameter ``spec``
-(the model game's), and failing that the game's own ``.system`` at ``attach(env)``.
+(the model game's), and failing that the SASystem the game offers (given at ``setup``).
 ``on_mismatch`` picks the updater's rule for observations of probability 0
 (``coop_sa.formalism.belief.MISMATCH_RULES``).
 """
@@ -15,7 +15,7 @@ from typing import Any
 
 from coop_sa.formalism.momdp import TabularMOMDP
 from coop_sa.formalism.sa_system import SASystem
-from planners.belief_arbiter import BeliefArbiter, bayes, truth
+from planners.belief_arbiter import BeliefArbiter, OracleArbiter, bayes
 from planners.model_sources import resolve_model
 from planners.policies import (
     ExactPolicy,
@@ -72,8 +72,9 @@ def mdp_vi_arbiter(spec: str | None = None, *, system: SASystem | None = None,
 
 def oracle_arbiter(spec: str | None = None, *, system: SASystem | None = None,
                    model: TabularMOMDP | None = None, profiles: dict | None = None,
-                   game_params: dict | None = None) -> BeliefArbiter:
-    """An upper bound: the true profiles (``current_profiles()`` of the attached game, or
-    ``profiles={operator: profile}``) and the fully observable MDP's optimal action."""
-    return _arbiter("oracle", QMDPPolicy(), spec, system, model, game_params,
-                    truth(profiles))
+                   game_params: dict | None = None) -> OracleArbiter:
+    """An upper bound: the true profiles (``current_profiles()`` of the game handed over by
+    ``attach_privileged``, or ``profiles={operator: profile}``) and the fully observable
+    MDP's optimal action."""
+    sysm, m = resolve_model(spec, system, model, game_params, "oracle")
+    return OracleArbiter(m, QMDPPolicy(), profiles=profiles, system=sysm)

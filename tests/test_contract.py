@@ -10,6 +10,7 @@ from coop_sa.play.contract import (
     AbstractState,
     EpisodeInfo,
     FoxgloveScene,
+    LiveView,
     ModelSystem,
     Profiles,
     Scene,
@@ -17,8 +18,9 @@ from coop_sa.play.contract import (
 )
 
 OFFERED = {
-    "uav": {AbstractState, EpisodeInfo, Profiles, Score, Scene, FoxgloveScene},
-    "angry-birds": {AbstractState, EpisodeInfo, Profiles, Score, Scene, FoxgloveScene},
+    "uav": {AbstractState, EpisodeInfo, Profiles, Score, Scene, LiveView, FoxgloveScene},
+    "angry-birds": {AbstractState, EpisodeInfo, Profiles, Score, Scene, LiveView,
+                    FoxgloveScene},
     "model": {AbstractState, EpisodeInfo, Profiles, ModelSystem},
 }
 
@@ -27,6 +29,8 @@ OFFERED = {
 def test_each_shipped_game_offers_its_parts(game):
     env = registry.build("games", game)
     assert {p for p in contract.CONTRACT if contract.offers(env, p)} == OFFERED[game]
+    # offers() is isinstance() on the Protocol, made cheap
+    assert {p for p in contract.CONTRACT if isinstance(env.unwrapped, p)} == OFFERED[game]
     env.reset(seed=0)
     assert isinstance(env.unwrapped.abstract_state(), str)
     assert env.possible_agents[0] == contract.ARBITER

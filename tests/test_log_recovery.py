@@ -123,7 +123,7 @@ def test_killed_run_file_is_recovered_whatever_its_compression(tmp_path, compres
         rec.run_episode(game, RandomArbiter(), {a: ModelOperator() for a in
                                                 game.operator_agents}, seed=seed)
     killed = tmp_path / ".run-killed.mcap.part"
-    killed.write_bytes(rec._file.temp.read_bytes())   # what is on disk before the close
+    killed.write_bytes(rec.storage.file.temp.read_bytes())   # what is on disk before the close
     rec.close()
     report = recover(killed, tmp_path / "recovered.mcap")
     assert report.complete_episodes == 3

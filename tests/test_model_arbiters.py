@@ -17,6 +17,7 @@ import pytest
 from coop_sa.formalism.belief import ImpossibleObservation
 from coop_sa.formalism.spec import dumps_spec
 from coop_sa.play import registry
+from coop_sa.play.agents import GameFacts
 from coop_sa.play.episode import run_episode
 from games.model.env import ModelGame, ModelOperator
 from games.simple.model import build
@@ -97,7 +98,7 @@ def test_spec_file_and_registry(system, tmp_path):
 
 def test_operators_matched_by_name(system):
     arb = exact_arbiter(system=system)  # model actions: human, robot
-    arb.attach(SimpleNamespace(possible_agents=["arbiter_0", "robot_0", "human_0"]))
+    arb.setup(GameFacts(operators=("robot_0", "human_0")))
     arb.reset(np.random.default_rng(0), 2)
     # optimal first action is human (model action 0), which is game operator 1 here
     assert arb.act("t1") == 1
@@ -135,8 +136,8 @@ def test_impossible_observation_rules(system):
 
 def test_oracle_needs_true_profiles(system):
     arb = oracle_arbiter(system=system)
-    arb.attach(SimpleNamespace(possible_agents=["arbiter_0", "human_0", "robot_0"],
-                               unwrapped=SimpleNamespace(current_profiles=lambda: {})))
+    arb.setup(GameFacts(operators=("human_0", "robot_0")))
+    arb.attach_privileged(SimpleNamespace(current_profiles=lambda: {}))
     arb.reset(np.random.default_rng(0), 2)
     with pytest.raises(Exception, match="does not tell the true profile"):
         arb.act("t1")

@@ -91,9 +91,9 @@ def test_counts_match_mcap_summary_with_crcs(tmp_path):
             (s.agent, s.state_before, s.rewards["arbiter_0"]) for s in result.steps]
 
 
-def _format2_steps(steps, profiles, seconds=None):
-    """What format 2 stored for each step, built straight from the Steps (the reference);
-    ``seconds``: the decision times as the format being read stores them."""
+def _every_field(steps, profiles, seconds=None):
+    """Every field of each step as the readers give it, built straight from the Steps (the
+    reference); ``seconds``: the decision times as stored."""
     rounds, out = 0, []
     for i, s in enumerate(steps):
         out.append({"index": i, "round": rounds, "agent": s.agent, "action": s.action,
@@ -108,9 +108,9 @@ def _format2_steps(steps, profiles, seconds=None):
 
 @pytest.mark.parametrize("chained", [True, False])
 def test_lean_steps_read_back_as_every_field(chained):
-    """The lean /steps message (stored columns, profile changes) is read back into the
-    same per-step dicts format 2 stored in full, whether or not the states chain; format 4
-    stores the decision times as whole nanoseconds, format 3 (still read) as seconds."""
+    """The lean /steps message (stored columns, profile changes) is read back into every
+    per-step field, whether or not the states chain; the decision times are stored as whole
+    nanoseconds."""
     from coop_sa.play.episode import Step
     from coop_sa.recording.format import FORMAT
     from coop_sa.recording.reader import _steps_of
@@ -133,14 +133,8 @@ def test_lean_steps_read_back_as_every_field(chained):
     header = {"format": FORMAT, "initial_state": "x0"}
     whole_ns = [int(s.seconds * 1e9) / 1e9 for s in steps]
     read = _steps_of(msg, header, "mem")
-    assert read == _format2_steps(steps, profiles, whole_ns)
+    assert read == _every_field(steps, profiles, whole_ns)
     assert all(abs(r["decision_s"] - s.seconds) < 1e-9 for r, s in zip(read, steps, strict=True))
-    # format 3: the same columns with the float seconds
-    cols = msg["columns"]
-    cols["decision_s"] = [s.seconds for s in steps]
-    del cols["decision_ns"]
-    header3 = {"format": "coop-sa-episode/3", "initial_state": "x0"}
-    assert _steps_of(msg, header3, "mem") == _format2_steps(steps, profiles)
 
 
 def test_episode_content_and_belief(tmp_path):
@@ -340,31 +334,24 @@ def test_two_recorders_in_one_run_folder_do_not_collide(tmp_path):
         assert len(list((tmp_path / per).glob("*.mcap"))) == 2
 
 
-def test_format_1_logs_still_read(tmp_path):
+def test_a_file_of_another_format_is_one_line(tmp_path):
+    """Only the format this coop-sa writes is read; any other is refused, naming both."""
     from mcap.writer import Writer
 
-    from coop_sa.recording.format import dumps
-    # a format-1 file: one /step message per step, one /belief per operator step
+    from coop_sa.recording.format import FORMAT, dumps
     path = tmp_path / "old.mcap"
     with open(path, "wb") as f:
         w = Writer(f)
         w.start(profile="coop-sa", library="coop-sa/coop-sa-episode/1")
-        ids = {t: w.register_channel(t, "json", w.register_schema(t, "jsonschema", b"{}"))
-               for t in ("/episode", "/step", "/belief", "/episode_end")}
-        msgs = [("/episode", {"format": "coop-sa-episode/1", "game": "model", "seed": 4,
-                              "agents": [], "operators": [], "profiles": {},
-                              "initial_state": "t1"}),
-                ("/step", {"index": 0, "round": 0, "agent": "arbiter_0", "action": 0,
-                           "state_before": "t1", "state_after": "t1", "rewards": {},
-                           "reward": 0.0}),
-                ("/belief", {"step": 0, "belief": {"h=x": 1.0}}),
-                ("/episode_end", {"total_reward": 0.0, "steps": 1, "rounds": 0,
-                                  "complete": True})]
-        for i, (topic, msg) in enumerate(msgs):
-            w.add_message(ids[topic], log_time=i, data=dumps(msg), publish_time=i)
+        channel = w.register_channel("/episode", "json",
+                                     w.register_schema("/episode", "jsonschema", b"{}"))
+        w.add_message(channel, log_time=0, publish_time=0, data=dumps(
+            {"format": "coop-sa-episode/1", "game": "model", "seed": 4, "agents": [],
+             "operators": [], "profiles": {}, "initial_state": "t1"}))
         w.finish()
-    (ep,) = read_log(path)
-    assert ep.complete and ep.steps[0]["agent"] == "arbiter_0" and len(ep.beliefs) == 1
+    with pytest.raises(LogError, match=f"unknown recording format 'coop-sa-episode/1' "
+                                       f"\\(this coop-sa reads {FORMAT}\\)"):
+        read_log(path)
 
 
 def test_true_profiles_are_read_once_a_step_and_must_be_new_dicts(tmp_path):
@@ -391,8 +378,8 @@ def test_true_profiles_are_read_once_a_step_and_must_be_new_dicts(tmp_path):
         lengths.add(len(result.steps))
         extra.add(len(calls) - plain - len(result.steps))
         assert [s["privileged"]["profiles_after"] for s in read_log(rec.last_path)[-1].steps] \
-            == result.probes
-    assert len(lengths) > 1 and extra == {2}   # one call a step; the header and the start
+            == [s.profiles for s in result.steps]
+    assert len(lengths) > 1 and extra == {1}   # one call a step, and one at the reset
     shared = {"human": "normal", "auto": "nominal"}
     base.current_profiles = lambda: shared
     with pytest.raises(CoopSAError, match="same dict object"):

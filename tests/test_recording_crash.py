@@ -216,7 +216,7 @@ def test_run_mode_file(tmp_path):
     ops = {a: ModelOperator() for a in game.operator_agents}
     with EpisodeRecorder(tmp_path, game="model", run="r", per="run") as rec:
         results = [rec.run_episode(game, RandomArbiter(), ops, seed=s) for s in range(10)]
-        assert pickle.loads(pickle.dumps(rec))._file is None
+        assert pickle.loads(pickle.dumps(rec))._storage is None   # a worker opens its own
     (path,) = (tmp_path / "r").glob("*.mcap")
     assert not list((tmp_path / "r").glob(".*"))
     summary, msgs = _messages(path)

@@ -85,9 +85,9 @@ def test_run_file_that_cannot_be_finished_at_exit_is_one_line(tmp_path, monkeypa
     game = ModelGame()
     rec = EpisodeRecorder(tmp_path, game="model", run="full", per="run")
     _play(rec, game, [1, 2])
-    part = rec._file.temp
+    part = rec.storage.file.temp
     _disk_fills_once(monkeypatch, 0)
-    rec._close_at_exit()
+    rec.storage._close_at_exit()
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "No space left" in err[0] and str(part) in err[0]
     assert "coop-sa logs recover" in err[0]

@@ -126,8 +126,9 @@ def _uav_session(display: str, arbiter_name: str, key: str, tmp_path: Path):
     person = Person(display)
     shots: list[tuple[str, str, np.ndarray]] = []
 
-    def on_step(step, e) -> None:
-        shots.append((step.agent, step.state_after, e.unwrapped.live_view().window.screenshot()))
+    class Screenshots:       # a subscriber: what the window shows after every step
+        def on_step(self, step) -> None:
+            shots.append((step.agent, step.state_after, env.live_view().window.screenshot()))
 
     def script() -> None:
         person.key(key)
@@ -139,7 +140,7 @@ def _uav_session(display: str, arbiter_name: str, key: str, tmp_path: Path):
     recorder = EpisodeRecorder(directory=tmp_path, game="uav", per="episode")
     with pytest.raises(SessionAborted):
         recorder.run_episode(env, arbiter, {"human_0": HumanKeys(), "auto_0": UAVAuto()},
-                             seed=0, on_step=on_step)
+                             seed=0, subscribers=[Screenshots()])
     env.close()
     thread.join(timeout=30)
     assert thread.error is None, thread.error

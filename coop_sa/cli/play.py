@@ -104,9 +104,10 @@ def _view_kwargs(args, game_kwargs: dict, choices: dict[str, list[str]]) -> dict
         view["render_mode"] = "rgb_array"
     fps = args.fps or view.get("fps")
     if args.render:
-        from coop_sa.view.film import check_output
+        from coop_sa.view.film import check_filmable, check_output
 
         check_output(args.render, fps or 15)
+        check_filmable(args.game, game_kwargs)
     if fps or args.render:
         view["fps"] = fps or (30 if view.get("render_mode") == "human" else 15)
     return view
@@ -198,13 +199,13 @@ def run(args) -> int:
                     else names[0]
                 operators[agent] = pools[agent][players[agent]]
             options = {"players": players, **identity_options(operators, players)}
-            on_step = None
-            if args.render and i == 0:
-                film, on_step = _filming(arbiter)
+            filming = args.render and i == 0
+            if filming:
+                film = _film(arbiter)
             if view.get("render_mode") != "human" and hasattr(env.unwrapped, "film_shots"):
-                env.unwrapped.film_shots = on_step is not None   # only a film shows them
-            result = run_recorded(recorder, env, arbiter, operators, seed, on_step=on_step,
-                                  options=options)
+                env.unwrapped.film_shots = filming   # only a film shows them
+            result = run_recorded(recorder, env, arbiter, operators, seed, options=options,
+                                  subscribers=(film,) if filming else ())
             totals.append(result.total_reward)
             infos.append(result.info)
             key = ",".join(f"{a}={players[a]}" for a in agents[1:])
@@ -259,20 +260,9 @@ def run(args) -> int:
     return 0
 
 
-def _filming(arbiter):
-    """A film and the ``on_step`` hook that adds every step of an episode to it."""
+def _film(arbiter):
+    """A film of an episode (a subscriber), its panel naming the arbiter as the recording
+    logs it and replay shows it."""
     from coop_sa.view.film import Film
 
-    film = Film()
-    seen: dict[str, Any] = {"belief": None}
-    chooser = built_from(arbiter)["name"]    # the name the recording logs, as replay shows it
-
-    def on_step(step, env) -> None:
-        belief = arbiter.belief
-        after = dict(belief) if belief else None
-        if not film.frames:
-            seen["belief"] = after
-        film.add_game_step(env, step.agent, chooser, seen["belief"], after)
-        seen["belief"] = after
-
-    return film, on_step
+    return Film(chooser=built_from(arbiter)["name"])

@@ -163,26 +163,16 @@ def _print_summary(s: dict) -> None:
 
 def _render(args, episodes: list[EpisodeLog]) -> None:
     """Film episode ``--episode`` through the exact replay, with the recorded beliefs."""
-    from coop_sa.play import registry
-    from coop_sa.view.film import Film, check_output
-    from coop_sa.view.panel import belief_at
+    from coop_sa.view.film import Film, check_output, filming_game
 
     check_output(args.render, args.fps)
     if not 0 <= args.episode < len(episodes):
         raise CoopSAError(f"--episode {args.episode}: the logs hold episodes 0.."
                           f"{len(episodes) - 1}")
     ep = episodes[args.episode]
-    game = registry.resolve("games", str(ep.header.get("game")))
-    env = game(**{**(ep.header.get("game_args") or {}), "render_mode": "rgb_array",
-                  "fps": max(1, round(args.fps))})
-    film = Film()
-    chooser = str(ep.header.get("arbiter", ""))
-
-    def on_step(rec: dict, env_) -> None:
-        film.add_game_step(env_, rec["agent"], chooser, belief_at(ep.beliefs, rec["index"]),
-                           belief_at(ep.beliefs, rec["index"] + 1))
-
-    problems = replay_episode(env, ep, on_step=on_step)
+    env = filming_game(str(ep.header.get("game")), ep.header.get("game_args") or {}, args.fps)
+    film = Film(chooser=str(ep.header.get("arbiter", "")))
+    problems = replay_episode(env, ep, subscribers=[film])
     env.close()
     if problems:
         raise CoopSAError(f"{ep.path}: episode {args.episode} does not replay exactly "
@@ -201,7 +191,7 @@ def _verify(episodes: list[EpisodeLog]) -> int:
         args = ep.header.get("game_args") or {}
         key = (game, json.dumps(args, sort_keys=True))
         if key not in envs:
-            envs[key] = registry.resolve("games", str(game))(**args)
+            envs[key] = registry.build("games", str(game), args)
         problems = replay_episode(envs[key], ep)
         if problems:
             bad += 1

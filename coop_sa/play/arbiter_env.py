@@ -1,10 +1,11 @@
 """The arbiter's view of a coop-sa AEC game as a single-agent Gymnasium environment.
 
 The arbiter is the learning agent; the operators are fixed policies played inside the
-environment. PettingZoo and SuperSuit convert AEC games to parallel or vectorised
-*multi*-agent forms (all agents learning), not to one learner among fixed policies, so this is
-a small ``gymnasium.Env``: each ``step(choice)`` plays the arbiter's choice, then the chosen
-operator's turn, and returns the arbiter's next observation and the team reward of the round.
+environment, each turn played by the episode loop's ``play_turn``. PettingZoo and SuperSuit
+convert AEC games to parallel or vectorised *multi*-agent forms (all agents learning), not
+to one learner among fixed policies, so this is a small ``gymnasium.Env``: each
+``step(choice)`` plays the arbiter's choice, then the chosen operator's turn, and returns
+the arbiter's next observation and the team reward of the round.
 
 The observation is the game's own arbiter observation (``observe("arbiter_0")["observation"]``:
 for UAV the position, photo flags and what just happened; for Angry Birds birds, pigs, last
@@ -23,13 +24,19 @@ import numpy as np
 from gymnasium import spaces
 
 from coop_sa.errors import ParameterError
-from coop_sa.play.contract import ARBITER
-from coop_sa.play.episode import identity_options, policy_rngs
+from coop_sa.play.contract import ARBITER, EpisodeInfo, offers
+from coop_sa.play.episode import (
+    identity_options,
+    operator_decides,
+    play_turn,
+    policy_rngs,
+    reset_operators,
+)
 
 
-def arbiter_box(env: Any) -> spaces.Box:
-    """The game's arbiter observation space (the ``observation`` entry of its Dict)."""
-    space = env.observation_space(ARBITER)
+def arbiter_box(space: spaces.Space) -> spaces.Box:
+    """The game's arbiter observation space (``space``, or the ``observation`` entry of its
+    Dict)."""
     if isinstance(space, spaces.Dict):
         space = space["observation"]
     if not isinstance(space, spaces.Box) or not np.all(np.isfinite(space.low)) \
@@ -109,12 +116,13 @@ class ArbiterEnv(gymnasium.Env):
             raise ParameterError(f"no operator policy for agents {missing}")
         self.names = names or {a: [getattr(p, "name", type(p).__name__) for p in pool]
                                for a, pool in self.pools.items()}
-        self.box = arbiter_box(game)
+        self.box = arbiter_box(game.observation_space(ARBITER))
         self.encode = ObservationEncoder(self.box)
         self.observation_space = spaces.Box(0.0, 1.0, shape=(encoded_size(self.box),),
                                             dtype=np.float32)
         self.action_space = spaces.Discrete(int(game.action_space(ARBITER).n))
         self.operators: dict[str, Any] = {}
+        self.decide: dict[str, Any] = {}
         self.episode_seed: int | None = None
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
@@ -130,9 +138,9 @@ class ArbiterEnv(gymnasium.Env):
         for key, value in identity_options(self.operators, players).items():
             game_options.setdefault(key, value)     # the caller's options win
         self.game.reset(seed=self.episode_seed, options=game_options)
-        rngs = policy_rngs(self.episode_seed, self.agents)
-        for agent in self.agents[1:]:
-            self.operators[agent].reset(rngs[agent])
+        reset_operators(self.game, self.operators, self.agents[1:],
+                        policy_rngs(self.episode_seed, self.agents))
+        self.decide = {a: operator_decides(a, p) for a, p in self.operators.items()}
         obs, _, term, trunc, _ = self.game.last()
         if term or trunc or self.game.agent_selection != ARBITER:
             raise ParameterError("the game must start with the arbiter's turn")
@@ -143,18 +151,18 @@ class ArbiterEnv(gymnasium.Env):
         if not 0 <= choice < self.action_space.n:
             raise ParameterError(f"arbiter action must be in 0..{self.action_space.n - 1}, "
                                  f"got {action}")
-        reward = 0.0
-        self.game.step(choice)
-        reward += float(self.game.rewards.get(ARBITER, 0.0))
-        while self.game.agent_selection != ARBITER:
-            agent = self.game.agent_selection
-            obs, _, term, trunc, _ = self.game.last()
+        game, base = self.game, self.base
+        reward = play_turn(game, base, ARBITER, None, lambda state, obs: choice).rewards.get(
+            ARBITER, 0.0)
+        while game.agent_selection != ARBITER:    # the chosen operator's turn(s)
+            agent = game.agent_selection
+            obs, _, term, trunc, _ = game.last()
             if term or trunc:
                 break
-            self.game.step(self.operators[agent].act(obs))
-            reward += float(self.game.rewards.get(ARBITER, 0.0))
-        obs, _, term, trunc, _ = self.game.last()
+            reward += play_turn(game, base, agent, obs, self.decide[agent]).rewards.get(
+                ARBITER, 0.0)
+        obs, _, term, trunc, _ = game.last()
         info = {}
-        if term or trunc:
-            info = dict(getattr(self.base, "episode_info", lambda: {})())
+        if (term or trunc) and offers(base, EpisodeInfo):
+            info = dict(base.episode_info())
         return self.encode(obs), reward, bool(term), bool(trunc and not term), info

@@ -30,6 +30,7 @@ through a small complete game.
 
 from __future__ import annotations
 
+import functools
 from typing import Any, Protocol, runtime_checkable
 
 ARBITER = "arbiter_0"
@@ -88,7 +89,10 @@ class Score(Protocol):
 @runtime_checkable
 class Scene(Protocol):
     """Pictures of the game, for the window (``render_mode="human"``) and for films
-    (``coop-sa replay LOG --render OUT.gif``). A game without them cannot be filmed."""
+    (``coop-sa replay LOG --render OUT.gif``). A game without them cannot be filmed. A game
+    that offers them takes ``render_mode="rgb_array"`` (films) or ``"human"`` (its window)
+    and ``fps=N`` (the display ticks per second ``step_frames()`` draws) as keyword
+    arguments of its factory."""
 
     def scene_frame(self) -> Any:
         """The scene now, as an RGB ``numpy`` array (height x width x 3, uint8), no panel;
@@ -98,6 +102,18 @@ class Scene(Protocol):
     def step_frames(self) -> list[Any]:
         """The animation of the last step, one frame per display tick (at least one frame:
         the scene after the step; after a reset, the scene itself)."""
+        ...
+
+
+@runtime_checkable
+class LiveView(Protocol):
+    """A window the game shows itself in (``render_mode="human"``)."""
+
+    def live_view(self) -> Any:
+        """The game's window (``coop_sa.view.window.GameView``). While the game's
+        ``render_mode`` is ``"human"`` the episode loop subscribes it to the episode's events
+        (so that its side panel shows the arbiter's name and belief: the game never holds the
+        arbiter); person-operators draw into it and read their input from it."""
         ...
 
 
@@ -112,17 +128,26 @@ class FoxgloveScene(Protocol):
         ...
 
 
-CONTRACT = (AbstractState, EpisodeInfo, Profiles, ModelSystem, Score, Scene, FoxgloveScene)
+CONTRACT = (AbstractState, EpisodeInfo, Profiles, ModelSystem, Score, Scene, LiveView,
+            FoxgloveScene)
+
+
+@functools.cache
+def _members(part: type) -> tuple[str, ...]:
+    members = [m for m in vars(part) if not m.startswith("_")]
+    members += list(getattr(part, "__annotations__", {}))
+    return tuple(sorted(set(members) - {"belief_origin"}))
 
 
 def offers(game: Any, part: type) -> bool:
-    """Whether ``game`` (an env, wrapped or not) offers the contract ``part``."""
-    return isinstance(getattr(game, "unwrapped", game), part)
+    """Whether ``game`` (an env, wrapped or not) offers the contract ``part``: it has every
+    member, none of them None. (What ``isinstance(game, part)`` says, at a hundredth of its
+    cost: the episode loop asks once an episode.)"""
+    base = getattr(game, "unwrapped", game)
+    return all(getattr(base, m, None) is not None for m in _members(part))
 
 
 def missing(game: Any, part: type) -> list[str]:
     """The members of ``part`` that ``game`` lacks (for error messages)."""
     base = getattr(game, "unwrapped", game)
-    members = [m for m in vars(part) if not m.startswith("_")]
-    members += list(getattr(part, "__annotations__", {}))
-    return sorted({m for m in members if not hasattr(base, m)} - {"belief_origin"})
+    return [m for m in _members(part) if getattr(base, m, None) is None]

@@ -1,34 +1,60 @@
-"""Play one episode of any coop-sa AEC game with an arbiter and operator policies.
+"""Play one episode of any coop-sa AEC game with an arbiter and operator policies; the
+episode's events go to its subscribers.
 
-A coop-sa game is a PettingZoo AEC environment whose first agent (``arbiter_0``) picks, each
-round, which operator acts next, and whose unwrapped env has ``abstract_state() -> str``: the
-observable state the arbiter plans on (the label of the MOMDP's observable state). Optional:
-``episode_info() -> dict`` (results, true profiles) and ``current_profiles() -> {operator:
-profile}`` (the true, possibly hidden profiles now; recorded, and read by oracles). An
-arbiter with an ``attach(env)`` method is handed the env after each reset (privileged: an
-oracle), and so is an operator with one (a person-operator reads the game's window); a game
-with ``watch(arbiter)`` is shown the arbiter (its window's panel draws the arbiter's belief).
-An arbiter with a ``model_mismatches`` count (observations its model gives probability 0, see
-``coop_sa.formalism.belief``) has it copied into the episode's info. This runner knows no particular
-game; ``play``, tournaments and the recorder all go
-through it.
+``run_episode(env, arbiter, operators, seed, options, subscribers)`` knows no particular
+game: it reads games through ``coop_sa.play.contract`` and players through
+``coop_sa.play.agents``. ``play``, replays, tournaments, training and the recorder all go
+through it, or (the Gymnasium arbiter env) through its ``play_turn``.
+
+**The players.** Before each episode the arbiter's ``setup(GameFacts)`` is called (if it has
+one), and an arbiter with ``attach_privileged(env)`` (an oracle) is handed the game: the
+only route by which an arbiter reads the world. Then every player is reset, each with its
+own generator from the episode seed, and a person-operator's ``attach_window(env)`` is
+handed the game. Each round the arbiter's ``act`` gets the abstract state and the action
+mask (and, if it sets ``reads_observation``, its PettingZoo observation); after the chosen
+operator's step ``observe`` gets the choice and the new abstract state. A plugin still
+written for ``attach(env)`` gets one line saying what it is now called.
+
+**The events.** A subscriber is any object with some of ``on_reset(start)``,
+``on_step(step)`` and ``on_end(result, error)`` (``Subscriber``):
+
+- ``on_reset(EpisodeStart)``: the game is reset and every player with it: the env, seed,
+  options, players, the abstract state, the arbiter's belief and the true profiles;
+- ``on_step(Step)``: after every agent's step; the step carries the arbiter's belief after
+  it and the true profiles after it;
+- ``on_end(EpisodeResult, error)``: the episode is over (``error`` None), or the exception
+  that ends it (a person quitting, a failure), re-raised after every subscriber has heard;
+  the result holds the steps so far.
+
+The belief is read (and copied once) after the reset and after every ``observe``, the only
+calls that may change it, if the episode has subscribers; the true profiles (the contract's
+``Profiles``) once after the reset and once a step, if a subscriber sets
+``wants_profiles = True`` (the recorder). A game showing a window (``render_mode="human"``,
+contract ``LiveView``) has it subscribed, so that its panel shows the arbiter's belief.
 """
 
 from __future__ import annotations
 
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, Protocol
 
 import numpy as np
 
 from coop_sa.errors import CoopSAError, PluginError, SessionAborted, raised_at
-from coop_sa.play.agents import Arbiter, OperatorPolicy
-from coop_sa.play.contract import ARBITER
+from coop_sa.play.agents import Arbiter, GameFacts, OperatorPolicy
+from coop_sa.play.contract import (
+    ARBITER,
+    EpisodeInfo,
+    LiveView,
+    ModelSystem,
+    Profiles,
+    offers,
+)
 
 
-@dataclass
+@dataclass(slots=True)
 class Step:
     agent: str
     action: Any
@@ -36,6 +62,22 @@ class Step:
     state_after: str
     rewards: dict[str, float]
     seconds: float = 0.0          # wall-clock time the agent took to decide
+    belief: dict[str, float] | None = None   # the arbiter's belief after the step
+    profiles: dict[str, str] | None = None   # the true profiles after it (if wanted)
+
+
+@dataclass
+class EpisodeStart:
+    """The reset event: the game has been reset, and every player with it."""
+
+    env: Any
+    seed: int
+    options: dict | None
+    arbiter: Any
+    operators: dict[str, Any]
+    state: str                                # the abstract state after the reset
+    belief: dict[str, float] | None = None    # the arbiter's belief after its reset
+    profiles: dict[str, str] | None = None    # the true profiles now (if wanted)
 
 
 @dataclass
@@ -47,11 +89,26 @@ class EpisodeResult:
     info: dict = field(default_factory=dict)
     terminated: bool = False     # some agent's episode ended by the game's rules
     truncated: bool = False      # ... or was cut short (a step limit)
-    probes: list = field(default_factory=list)   # ``probe()`` after every step, if given
 
     @property
     def n_rounds(self) -> int:
         return len(self.choices)
+
+
+class Subscriber(Protocol):
+    """What listens to an episode; every method is optional, and so is ``wants_profiles``
+    (True: the loop reads the true profiles for it)."""
+
+    def on_reset(self, start: EpisodeStart) -> None: ...
+
+    def on_step(self, step: Step) -> None: ...
+
+    def on_end(self, result: EpisodeResult, error: BaseException | None) -> None: ...
+
+
+class EndEpisode(Exception):
+    """Raised by a player to end the episode where it is, on purpose (a replay whose record
+    stops there): no plugin failure. ``run_episode`` tells its subscribers and re-raises it."""
 
 
 def policy_rngs(seed: int, agents: list[str]) -> dict[str, np.random.Generator]:
@@ -77,12 +134,12 @@ def _plugin(agent: str, plugin: Any) -> str:
     return f"{agent} ({cls.__module__}:{cls.__qualname__})"
 
 
-def _call(agent: str, plugin: Any, method: str, *args: Any) -> Any:
+def _call(agent: str, plugin: Any, method: str, *args: Any, **kwargs: Any) -> Any:
     """``plugin.method(*args)``; a plugin's failure (any exception, even SystemExit) becomes
     one PluginError line naming the agent, the plugin, the method and where it failed."""
     try:
-        return getattr(plugin, method)(*args)
-    except (CoopSAError, SessionAborted):   # a person quitting is no plugin failure
+        return getattr(plugin, method)(*args, **kwargs)
+    except (CoopSAError, SessionAborted, EndEpisode):   # a person quitting is no failure
         raise
     except (Exception, SystemExit) as exc:
         raise PluginError(f"{_plugin(agent, plugin)}: {method} raised "
@@ -103,47 +160,145 @@ def _operator_action(value: Any, agent: str, policy: Any) -> Any:
     return value
 
 
-def run_episode(env, arbiter: Arbiter, operators: dict[str, OperatorPolicy], seed: int,
-                on_step: Callable[[Step, Any], None] | None = None,
-                options: dict | None = None,
-                on_reset: Callable[[Any], None] | None = None,
-                result: EpisodeResult | None = None,
-                probe: Callable[[], Any] | None = None) -> EpisodeResult:
-    """Play one episode; ``operators`` maps agent names (``human_0``...) to policies.
+def keeps_belief(arbiter: Any) -> bool:
+    """Whether ``arbiter.belief`` can be anything but None (the base class's property always
+    is None): asked once per episode instead of after every step."""
+    if "belief" in getattr(arbiter, "__dict__", {}):
+        return True
+    found = getattr(type(arbiter), "belief", None)
+    return found is not None and found is not Arbiter.belief
 
-    ``on_reset(env)`` is called right after the reset and ``on_step(step, env)`` after every
-    agent's step (the recorder hooks in here). The team reward is the arbiter's cumulative
-    reward (every agent gets the same one). ``result``: an empty result to fill in, for a
-    caller that needs the steps so far even if the episode raises (the recorder).
-    ``probe()`` is called after every step and its values kept in ``result.probes``: the
-    recorder reads the true profiles so, at one call a step instead of a hook's two.
-    """
-    env.reset(seed=seed, options=options)
-    if on_reset is not None:
-        on_reset(env)
+
+def _belief(arbiter: Any) -> dict[str, float] | None:
+    belief = arbiter.belief
+    return dict(belief) if belief is not None else None   # one copy, shared by subscribers
+
+
+def game_facts(env: Any) -> GameFacts:
+    """What the game tells every arbiter (``Arbiter.setup``)."""
     base = env.unwrapped
+    return GameFacts(operators=tuple(env.possible_agents[1:]),
+                     observation_space=env.observation_space(ARBITER),
+                     system=base.system if offers(base, ModelSystem) else None)
+
+
+def _refuse_attach(arbiter: Any, operators: dict[str, Any]) -> None:
+    """One line for a plugin written for ``attach(env)``, which is no longer called (it would
+    otherwise lose what it read without a word)."""
+    inner = getattr(arbiter, "inner", arbiter)
+    if hasattr(inner, "attach") and not hasattr(inner, "attach_privileged"):
+        raise PluginError(f"{_plugin(ARBITER, arbiter)} has attach(env), which coop-sa no "
+                          "longer calls: an arbiter that reads the world (the true profiles) "
+                          "names it attach_privileged(env); one that reads the game's "
+                          "observation sets reads_observation = True (docs/arbiters.md)")
+    for agent, policy in operators.items():
+        if hasattr(policy, "attach") and not hasattr(policy, "attach_window"):
+            raise PluginError(f"{_plugin(agent, policy)} has attach(env), which coop-sa no "
+                              "longer calls: a person-operator that plays in the game's "
+                              "window names it attach_window(env) (docs/people.md)")
+
+
+def reset_operators(env: Any, operators: dict[str, Any], agents: list[str],
+                    rngs: dict[str, np.random.Generator]) -> None:
+    """Reset every operator with its generator; hand the game to a person-operator."""
+    for name in agents:
+        _call(name, operators[name], "reset", rngs[name])
+        if hasattr(operators[name], "attach_window"):   # a person-operator finds the window
+            _call(name, operators[name], "attach_window", env)
+
+
+def arbiter_decides(arbiter: Any) -> Callable[[str, Any], int]:
+    """``decide(state, observation)``: the arbiter's choice, checked to be an index."""
+    if getattr(arbiter, "reads_observation", False):
+        def decide(state: str, obs: Any) -> int:
+            mask = obs.get("action_mask") if isinstance(obs, dict) else None
+            return _choice(_call(ARBITER, arbiter, "act", state, mask, observation=obs),
+                           arbiter)
+    else:
+        def decide(state: str, obs: Any) -> int:
+            mask = obs.get("action_mask") if isinstance(obs, dict) else None
+            return _choice(_call(ARBITER, arbiter, "act", state, mask), arbiter)
+    return decide
+
+
+def operator_decides(agent: str, policy: Any) -> Callable[[str, Any], Any]:
+    """``decide(state, observation)``: the operator's action for its observation."""
+    def decide(state: str, obs: Any) -> Any:
+        return _operator_action(_call(agent, policy, "act", obs), agent, policy)
+    return decide
+
+
+def play_turn(env: Any, base: Any, agent: str, obs: Any,
+              decide: Callable[[str, Any], Any]) -> Step:
+    """The live turn of ``agent`` (``env.agent_selection``, its episode not over; ``base`` is
+    ``env.unwrapped``): its decision ``decide(state, obs)``, timed, played in ``env``, as a
+    ``Step`` with the abstract states before and after and every agent's reward. The one
+    place a coop-sa turn is played: ``run_episode`` and ``coop_sa.play.arbiter_env``'s
+    ``ArbiterEnv`` both call it."""
+    before = base.abstract_state()
+    started = time.perf_counter()
+    action = decide(before, obs)
+    seconds = time.perf_counter() - started
+    env.step(action)
+    return Step(agent, action, before, base.abstract_state(),
+                {a: float(r) for a, r in env.rewards.items()}, seconds)
+
+
+class _Listeners:
+    """The subscribers' methods, looked up once an episode."""
+
+    def __init__(self, subscribers: Iterable[Any]):
+        subs = list(subscribers)
+        self.any = bool(subs)
+        self.resets = [s.on_reset for s in subs if hasattr(s, "on_reset")]
+        self.steps = [s.on_step for s in subs if hasattr(s, "on_step")]
+        self.ends = [s.on_end for s in subs if hasattr(s, "on_end")]
+        self.profiles = any(getattr(s, "wants_profiles", False) for s in subs)
+
+
+def _agents(env: Any, operators: dict[str, Any]) -> list[str]:
     agents = list(env.possible_agents)
     if agents[0] != ARBITER:
         raise ValueError(f"a coop-sa game's first agent must be {ARBITER!r}, got {agents[0]!r}")
     missing = [a for a in agents[1:] if a not in operators]
     if missing:
         raise ValueError(f"no policy for agents {missing}")
+    return agents
+
+
+def _start(env: Any, arbiter: Any, operators: dict[str, Any], seed: int,
+           options: dict | None, listen: _Listeners) -> EpisodeStart:
+    """Set up and reset every player (the game is reset), then the reset event."""
+    agents = _agents(env, operators)
     rngs = policy_rngs(seed, agents)
-    attach = getattr(arbiter, "attach", None)
-    if attach is not None:  # a privileged arbiter (an oracle) may read the true profiles
-        attach(env)
-    watch = getattr(base, "watch", None)
-    if watch is not None:  # a game with a window shows the arbiter's choices and belief
-        watch(arbiter)
+    setup = getattr(type(arbiter), "setup", None)
+    if setup is not None and setup is not Arbiter.setup:
+        _call(ARBITER, arbiter, "setup", game_facts(env))
+    if hasattr(arbiter, "attach_privileged"):   # an oracle reads the true profiles
+        _call(ARBITER, arbiter, "attach_privileged", env)
     _call(ARBITER, arbiter, "reset", rngs[ARBITER], len(agents) - 1)
-    for name in agents[1:]:
-        _call(name, operators[name], "reset", rngs[name])
-        if hasattr(operators[name], "attach"):   # e.g. a person-operator finds the window
-            _call(name, operators[name], "attach", env)
-    if result is None:
-        result = EpisodeResult(seed=seed, total_reward=0.0)
-    probed = result.probes.append if probe is not None else None
-    choice = None
+    reset_operators(env, operators, agents[1:], rngs)
+    base = env.unwrapped
+    start = EpisodeStart(env, seed, options, arbiter, operators, base.abstract_state())
+    if listen.any and keeps_belief(arbiter):
+        start.belief = _belief(arbiter)
+    if listen.profiles and offers(base, Profiles):
+        start.profiles = base.current_profiles()
+    for on_reset in listen.resets:
+        on_reset(start)
+    return start
+
+
+def _play(env: Any, arbiter: Any, operators: dict[str, Any], result: EpisodeResult,
+          listen: _Listeners, start: EpisodeStart) -> None:
+    """Every turn of the episode, each step told to the subscribers."""
+    base = env.unwrapped
+    read_belief = listen.any and keeps_belief(arbiter)
+    profiles = base.current_profiles if start.profiles is not None else None
+    on_steps = listen.steps
+    decide = {ARBITER: arbiter_decides(arbiter)}
+    decide.update((a, operator_decides(a, p)) for a, p in operators.items())
+    belief, choice = start.belief, None
     for agent in env.agent_iter():
         obs, _, term, trunc, _ = env.last()
         if term or trunc:
@@ -151,34 +306,48 @@ def run_episode(env, arbiter: Arbiter, operators: dict[str, OperatorPolicy], see
             result.truncated |= bool(trunc)
             env.step(None)
             continue
-        before = base.abstract_state()
-        started = time.perf_counter()
+        step = play_turn(env, base, agent, obs, decide[agent])
         if agent == ARBITER:
-            mask = obs.get("action_mask") if isinstance(obs, dict) else None
-            choice = _choice(_call(ARBITER, arbiter, "act", before, mask), arbiter)
+            choice = step.action
             result.choices.append(choice)
-            action: Any = choice
         else:
-            policy = operators[agent]
-            action = _operator_action(_call(agent, policy, "act", obs), agent, policy)
-        seconds = time.perf_counter() - started
-        env.step(action)
-        after = base.abstract_state()
-        rewards = {a: float(r) for a, r in env.rewards.items()}
-        result.total_reward += rewards.get(ARBITER, 0.0)
-        step = Step(agent=agent, action=action, state_before=before, state_after=after,
-                    rewards=rewards, seconds=seconds)
+            _call(ARBITER, arbiter, "observe", choice, step.state_after)
+            if read_belief:
+                belief = _belief(arbiter)
+        step.belief = belief
+        if profiles is not None:
+            step.profiles = profiles()
+        result.total_reward += step.rewards.get(ARBITER, 0.0)
         result.steps.append(step)
-        if probed is not None:
-            probed(probe())
-        if agent != ARBITER:
-            _call(ARBITER, arbiter, "observe", choice, after)
-        if on_step is not None:
-            on_step(step, env)
-    result.info = dict(getattr(base, "episode_info", lambda: {})())
+        for on_step in on_steps:
+            on_step(step)
+
+
+def run_episode(env, arbiter: Arbiter, operators: dict[str, OperatorPolicy], seed: int,
+                options: dict | None = None, subscribers: Iterable[Any] = ()) -> EpisodeResult:
+    """Play one episode; ``operators`` maps agent names (``human_0``...) to policies;
+    ``subscribers`` hear its events (the module's docstring). The team reward is the
+    arbiter's cumulative reward (every agent gets the same one)."""
+    _refuse_attach(arbiter, operators)
+    env.reset(seed=seed, options=options)
+    base = env.unwrapped
+    window = ([base.live_view()] if getattr(base, "render_mode", None) == "human"
+              and offers(base, LiveView) else [])
+    listen = _Listeners([*subscribers, *window])
+    result = EpisodeResult(seed=seed, total_reward=0.0)
+    try:
+        _play(env, arbiter, operators, result, listen,
+              _start(env, arbiter, operators, seed, options, listen))
+    except BaseException as exc:
+        for on_end in listen.ends:
+            on_end(result, exc)
+        raise
+    result.info = dict(base.episode_info()) if offers(base, EpisodeInfo) else {}
     mismatches = getattr(arbiter, "model_mismatches", None)
     if mismatches is not None:
         result.info["model_mismatches"] = int(mismatches)
+    for on_end in listen.ends:
+        on_end(result, None)
     return result
 
 

@@ -1,9 +1,9 @@
 """The coop-sa episode format: its version, channels, JSON schemas, columns and errors.
 
-The writer (``coop_sa.recording.recorder``) and the readers (``coop_sa.recording.reader``,
-``coop_sa.recording.recovery``, ``coop_sa.recording.foxglove``) all import it, and none of
-them imports another for it. The layout of a file is in ``coop_sa.recording.recorder``'s
-docstring and ``docs/recording.md``.
+The writer (``coop_sa.recording.recorder`` and its storage) and the readers
+(``coop_sa.recording.reader``, ``coop_sa.recording.recovery``, ``coop_sa.recording.foxglove``)
+all import it, and none of them imports another for it. The layout of a file is in
+``coop_sa.recording.recorder``'s docstring and ``docs/recording.md``.
 """
 
 from __future__ import annotations
@@ -16,11 +16,7 @@ import orjson
 
 from coop_sa.errors import CoopSAError
 
-FORMAT = "coop-sa-episode/4"
-# still read: 1 (a /step and /belief message per step), 2 (every step field as a column),
-# 3 (as 4, with the decision times as float seconds, ``decision_s``)
-OLD_FORMATS = ("coop-sa-episode/1", "coop-sa-episode/2", "coop-sa-episode/3")
-LEAN_FORMATS = ("coop-sa-episode/3", FORMAT)   # the stored columns only; readers derive the rest
+FORMAT = "coop-sa-episode/4"   # the one format written and read
 PROFILE = "coop-sa"
 
 _STR = {"type": "string"}

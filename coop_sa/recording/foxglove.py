@@ -21,11 +21,13 @@ import json
 import math
 import re
 import time
-from collections.abc import Callable
 from dataclasses import dataclass
 from functools import cache
 from pathlib import Path
 from typing import Any
+
+from coop_sa.play.contract import ARBITER, FoxgloveScene, offers
+from coop_sa.recording.format import dumps
 
 SCENE_TOPIC, BELIEF_TOPIC = "/foxglove/scene", "/foxglove/belief"
 FRAME = "world"
@@ -69,8 +71,6 @@ def scene_schema() -> dict:
 def _channels() -> dict[str, tuple[str, bytes]]:
     """topic -> (schema name, JSON schema serialised) of the Foxglove channels, once per
     process (the scene schema is 37 KB)."""
-    from coop_sa.recording.format import dumps
-
     return {SCENE_TOPIC: ("foxglove.SceneUpdate", dumps(scene_schema())),
             BELIEF_TOPIC: ("coop_sa.BeliefPlot", dumps(BELIEF_SCHEMA))}
 
@@ -143,18 +143,31 @@ def belief_plot(belief: dict[str, float] | None, step: int, time_ns: int) -> dic
             "labels": safe}
 
 
-def recorder_hook(out: Any, base: Any) -> Callable[[int, dict | None], None]:
-    """For ``coop_sa.recording.recorder``: register the channels in the recording file ``out`` and
-    return ``write(step, belief)``, which writes the scene (if the game draws one) and the
-    belief (the recorder's copy of the arbiter's, or None)."""
-    has_scene = hasattr(base, "scene_primitives")
-    out.add_channels({topic: spec for topic, spec in _channels().items()
-                      if has_scene or topic != SCENE_TOPIC})
+class FoxgloveChannels:
+    """The Foxglove channels of one recorded episode, as a subscriber of the episode loop:
+    registered in the recording file ``out`` when made (before the episode's header), then
+    the scene (if the game offers ``FoxgloveScene``) and the belief after the reset and
+    after every operator step."""
 
-    def write(step: int, belief: dict | None) -> None:
+    def __init__(self, out: Any, base: Any):
+        self.out, self.base = out, base
+        self.has_scene = offers(base, FoxgloveScene)
+        out.add_channels({topic: spec for topic, spec in _channels().items()
+                          if self.has_scene or topic != SCENE_TOPIC})
+        self.index = 0
+
+    def on_reset(self, start: Any) -> None:
+        self.index = 0
+        self._write(-1, start.belief)
+
+    def on_step(self, step: Any) -> None:
+        if step.agent != ARBITER:
+            self._write(self.index, step.belief)
+        self.index += 1
+
+    def _write(self, step: int, belief: dict | None) -> None:
         now = time.time_ns()
-        if has_scene:
-            out.write(SCENE_TOPIC, scene_update(base, belief, step, now))
+        if self.has_scene:
+            self.out.write(SCENE_TOPIC, scene_update(self.base, belief, step, now))
         if belief is not None:
-            out.write(BELIEF_TOPIC, belief_plot(belief, step, now))
-    return write
+            self.out.write(BELIEF_TOPIC, belief_plot(belief, step, now))

@@ -1,4 +1,4 @@
-"""Read coop-sa MCAP recordings back, check them, salvage footerless files, replay episodes.
+"""Read coop-sa MCAP recordings back, check them, replay episodes.
 
 Why a module of its own: the recorder must stay small and fast; reading has to cope with
 every way a file can be damaged (killed writer, truncated copy, flipped bytes) and turn each
@@ -12,7 +12,7 @@ import io
 import json
 import struct
 import zlib
-from collections.abc import Callable, Iterable, Sequence
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -20,16 +20,14 @@ from typing import Any
 from mcap.reader import NonSeekingReader
 from mcap.records import Channel, Message
 
-from coop_sa.play.agents import operator_of
+from coop_sa.play.agents import Arbiter, OperatorPolicy, operator_of
 from coop_sa.play.contract import ARBITER
+from coop_sa.play.episode import EndEpisode, Step, run_episode
 from coop_sa.play.provenance import episode_id
-from coop_sa.recording.format import FORMAT, LEAN_FORMATS, OLD_FORMATS, LogError
+from coop_sa.recording.format import FORMAT, SCHEMAS, LogError
 from coop_sa.recording.mcap_writer import FOOTER_SIZE, MAGIC
 
-# "/steps" holds an episode's steps and beliefs in one message (format 2); "/step" and
-# "/belief" are format 1's one message per step, still read.
-TOPICS = ("/episode", "/steps", "/step", "/belief", "/episode_end")
-READABLE = (FORMAT, *OLD_FORMATS)
+TOPICS = tuple(SCHEMAS)   # /episode, /steps, /episode_end
 
 
 @dataclass
@@ -67,7 +65,7 @@ class EpisodeLog:
 
     @property
     def episode_id(self) -> str:
-        """The recorded stable id (computed from the header for logs written before ids)."""
+        """The recorded stable id (computed from the header if it lacks one)."""
         return str(self.header.get("episode_id") or episode_id(self.header))
 
     @staticmethod
@@ -75,8 +73,7 @@ class EpisodeLog:
         """Privileged: every operator's true profile before and after ``step``, or None when
         the log does not know them (a real person's log)."""
         priv = step.get("privileged") or {}
-        before = priv.get("profiles_before", step.get("profiles_before"))
-        after = priv.get("profiles_after", step.get("profiles_after"))
+        before, after = priv.get("profiles_before"), priv.get("profiles_after")
         if before is None or after is None:
             return None
         return dict(before), dict(after)
@@ -164,19 +161,16 @@ def _check_summary_crc(data: bytes, path: str) -> None:
 
 
 def _steps_of(msg: dict, header: dict, path: str) -> list[dict]:
-    """The per-step dicts of a ``/steps`` message (stored as columns). Formats 3 and 4
-    store only what cannot be derived; the rest is filled in here, so every format reads
-    the same: index, round, state before (the previous state after; the header's initial
-    state first), team reward (the arbiter's), the true profiles before and after (from
-    the start and the changes) and, for format 4, the decision time in seconds from the
-    stored nanoseconds."""
+    """The per-step dicts of a ``/steps`` message (stored as columns). Only what cannot be
+    derived is stored; the rest is filled in here: index, round, state before (the previous
+    state after; the header's initial state first), team reward (the arbiter's), the true
+    profiles before and after (from the start and the changes) and the decision time in
+    seconds from the stored nanoseconds."""
     cols = msg.get("columns")
     if not isinstance(cols, dict) or len({len(v) for v in cols.values()}) > 1:
         raise LogError(f"{path}: corrupt /steps message (columns of unequal length)")
     keys = list(cols)
     steps = [dict(zip(keys, row, strict=True)) for row in zip(*cols.values(), strict=True)]
-    if header.get("format") not in LEAN_FORMATS:
-        return steps
     try:
         _derive(steps, header, msg.get("privileged"))
     except (KeyError, TypeError, ValueError, AttributeError, IndexError) as exc:
@@ -185,7 +179,7 @@ def _steps_of(msg: dict, header: dict, path: str) -> list[dict]:
 
 
 def _derive(steps: list[dict], header: dict, privileged: dict | None) -> None:
-    """Fill in the fields formats 3 and 4 do not store (see ``_steps_of``)."""
+    """Fill in the fields the format does not store (see ``_steps_of``)."""
     state, rounds = header.get("initial_state"), 0
     changes = dict((int(i), p) for i, p in privileged["profile_changes"]) if privileged else {}
     profiles = privileged["profiles_start"] if privileged else None
@@ -195,8 +189,7 @@ def _derive(steps: list[dict], header: dict, privileged: dict | None) -> None:
         state = step["state_after"]
         step["reward"] = step["rewards"].get(ARBITER, 0.0)
         rounds += step["agent"] != ARBITER
-        if "decision_ns" in step:
-            step["decision_s"] = step.pop("decision_ns") / 1e9
+        step["decision_s"] = step.pop("decision_ns") / 1e9
         if privileged:
             after = changes.get(i, profiles)
             step["privileged"] = {"profiles_before": profiles, "profiles_after": after}
@@ -208,6 +201,9 @@ def _episodes_from(messages: Iterable[tuple[str, dict]], path: str) -> list[Epis
     current: EpisodeLog | None = None
     for topic, msg in messages:
         if topic == "/episode":
+            if msg.get("format") != FORMAT:
+                raise LogError(f"{path}: unknown recording format {msg.get('format')!r} "
+                               f"(this coop-sa reads {FORMAT})")
             current = EpisodeLog(path=path, header=msg)
             episodes.append(current)
         elif current is None:
@@ -216,10 +212,6 @@ def _episodes_from(messages: Iterable[tuple[str, dict]], path: str) -> list[Epis
         elif topic == "/steps":
             current.steps.extend(_steps_of(msg, current.header, path))
             current.beliefs.extend(msg["beliefs"])
-        elif topic == "/step":
-            current.steps.append(msg)
-        elif topic == "/belief":
-            current.beliefs.append(msg)
         elif topic == "/episode_end":
             current.end = msg
             current = None   # anything after it needs its own /episode
@@ -262,10 +254,6 @@ def read_log(path: str | Path) -> list[EpisodeLog]:
     episodes = _episodes_from(messages, path)
     if not episodes:
         raise LogError(f"{path}: no coop-sa episode in this file")
-    for ep in episodes:
-        if ep.header.get("format") not in READABLE:
-            raise LogError(f"{path}: unknown recording format {ep.header.get('format')!r} "
-                           f"(this coop-sa reads {', '.join(READABLE)})")
     return episodes
 
 
@@ -312,43 +300,101 @@ def read_logs(paths: Sequence[str | Path], skip_bad: bool = False,
 
 
 # replay ----------------------------------------------------------------------------------
-def replay_episode(env: Any, episode: EpisodeLog,
-                   on_step: Callable[[dict, Any], None] | None = None) -> list[str]:
-    """Re-play ``episode`` in ``env`` (built like the recorded game) from its seed, options and
-    recorded actions; return the mismatches between recorded and replayed abstract states
-    and rewards (empty: the replay is exact). ``on_step(recorded_step, env)`` is called after
-    each replayed step (``replay --render`` films the episode through it)."""
-    env.reset(seed=episode.header["seed"], options=episode.header.get("options"))
-    base = env.unwrapped
-    problems: list[str] = []
-    steps = iter(episode.steps)
-    for agent in env.agent_iter():
-        _, _, term, trunc, _ = env.last()
-        if term or trunc:
-            env.step(None)
-            continue
-        rec = next(steps, None)
-        if rec is None:  # an aborted episode just stops where the person quit
-            if not episode.aborted:
-                problems.append(f"the replay goes on after the {len(episode.steps)} "
-                                "recorded steps")
+def belief_at(beliefs: list[dict], step: int) -> dict[str, float] | None:
+    """The recorded belief in force before step ``step`` (the last belief recorded at an
+    earlier step; ``-1`` is the initial one)."""
+    found = None
+    for msg in beliefs:
+        if msg["step"] < step:
+            found = msg["belief"]
+        else:
             break
+    return found
+
+
+class _Record:
+    """A recorded episode's steps, for players that repeat them one after another, and a
+    subscriber comparing what the replay does with what was recorded. Where the replay
+    leaves the record it notes why and ends the episode (``EndEpisode``)."""
+
+    def __init__(self, episode: EpisodeLog):
+        self.episode, self.steps = episode, episode.steps
+        self.next = 0   # the recorded step to play next
+        self.problems: list[str] = []
+
+    def action(self, agent: str) -> Any:
+        if self.next >= len(self.steps):   # an aborted episode stops where the person quit
+            if not self.episode.aborted:
+                self.problems.append(f"the replay goes on after the {len(self.steps)} "
+                                     "recorded steps")
+            raise EndEpisode("the record ends here")
+        rec = self.steps[self.next]
+        self.next += 1
         if rec["agent"] != agent:
-            problems.append(f"step {rec['index']}: recorded agent {rec['agent']}, "
-                            f"replay has {agent}")
-            break
-        before = base.abstract_state()
-        env.step(rec["action"])
-        after = base.abstract_state()
-        reward = float(env.rewards.get(ARBITER, 0.0))
-        if (before, after) != (rec["state_before"], rec["state_after"]):
-            problems.append(f"step {rec['index']}: recorded {rec['state_before']} -> "
-                            f"{rec['state_after']}, replay {before} -> {after}")
+            self.problems.append(f"step {rec['index']}: recorded agent {rec['agent']}, "
+                                 f"replay has {agent}")
+            raise EndEpisode("the replay left the record")
+        return rec["action"]
+
+    def on_step(self, step: Step) -> None:
+        rec = self.steps[self.next - 1]
+        if (step.state_before, step.state_after) != (rec["state_before"], rec["state_after"]):
+            self.problems.append(f"step {rec['index']}: recorded {rec['state_before']} -> "
+                                 f"{rec['state_after']}, replay {step.state_before} -> "
+                                 f"{step.state_after}")
+        reward = step.rewards.get(ARBITER, 0.0)
         if reward != rec["reward"]:
-            problems.append(f"step {rec['index']}: recorded reward {rec['reward']}, "
-                            f"replay {reward}")
-        if on_step is not None:
-            on_step(rec, env)
-    if next(steps, None) is not None:
-        problems.append("the replay ended before the recorded steps did")
-    return problems
+            self.problems.append(f"step {rec['index']}: recorded reward {rec['reward']}, "
+                                 f"replay {reward}")
+
+
+class _RecordedOperator(OperatorPolicy):
+    name = "recorded"
+
+    def __init__(self, record: _Record, agent: str):
+        self.record, self.agent = record, agent
+
+    def act(self, observation: Any) -> Any:
+        return self.record.action(self.agent)
+
+
+class _RecordedArbiter(Arbiter):
+    """The recorded choices, and the recorded belief after every operator step."""
+
+    def __init__(self, record: _Record):
+        self.record = record
+        self.name = str(record.episode.header.get("arbiter", ""))
+        self.by_step = {b["step"]: b["belief"] for b in record.episode.beliefs}
+        self._belief = None
+
+    def reset(self, rng: Any, n_operators: int) -> None:
+        self._belief = self.by_step.get(-1)
+
+    def act(self, state: Any, mask: Any = None) -> int:
+        return self.record.action(ARBITER)
+
+    def observe(self, action: int, state: Any) -> None:
+        self._belief = self.by_step.get(self.record.next - 1, self._belief)
+
+    @property
+    def belief(self) -> dict[str, float] | None:
+        return self._belief
+
+
+def replay_episode(env: Any, episode: EpisodeLog, subscribers: Iterable[Any] = ()
+                   ) -> list[str]:
+    """Re-play ``episode`` in ``env`` (built like the recorded game) through the episode loop,
+    from its seed, options and recorded actions (and the recorded beliefs, for the
+    subscribers); return the mismatches between recorded and replayed abstract states and
+    rewards (empty: the replay is exact). ``subscribers`` hear the replayed episode's events
+    (``replay --render`` films it so, as ``play --render`` films a live one)."""
+    record = _Record(episode)
+    operators = {a: _RecordedOperator(record, a) for a in env.possible_agents[1:]}
+    try:
+        run_episode(env, _RecordedArbiter(record), operators, episode.header["seed"],
+                    episode.header.get("options"), [record, *subscribers])
+    except EndEpisode:
+        pass
+    if record.next < len(record.steps):
+        record.problems.append("the replay ended before the recorded steps did")
+    return record.problems

@@ -5,10 +5,10 @@ parse, so one flipped length byte loses everything after it. ``salvage`` walks t
 record by record and, where a record is damaged, resynchronises: it searches forward for the
 next offset where a chunk starts (opcode 0x06, lengths inside the file, a known compression,
 the decompressed size and CRC as the chunk says). Schemas and channels come from the chunks
-and the summary section; if both are lost the coop-sa layout (``recording.SCHEMAS``, in
-registration order) stands in. ``recover`` rewrites what was kept into a fresh file with a
-new header, drops messages whose episode header was lost, and checks that the result reads
-back (``log_reader.read_log``) before it replaces anything.
+and the summary section; if both are lost the coop-sa layout (``coop_sa.recording.format``'s
+``SCHEMAS``, in registration order) stands in. ``recover`` rewrites what was kept into a
+fresh file with a new header, drops messages whose episode header was lost, and checks that
+the result reads back (``coop_sa.recording.reader.read_log``) before it replaces anything.
 """
 
 from __future__ import annotations

@@ -37,12 +37,22 @@ def build_player(group: str, spec: PlayerSpec, game_params: dict[str, Any]) -> A
 
 
 class TimedArbiter(Arbiter):
-    """Wraps an arbiter to time its planning (reset, act and observe) for the timing split."""
+    """Wraps an arbiter to time its planning (reset, act and observe) for the timing split;
+    it passes on what the arbiter reads (the game's facts and observation; the game itself
+    to an oracle)."""
 
     def __init__(self, inner: Any):
         self.inner = inner
         self.name = getattr(inner, "name", "arbiter")
+        self.reads_observation = bool(getattr(inner, "reads_observation", False))
+        if hasattr(inner, "attach_privileged"):   # an oracle: it is handed the game too
+            self.attach_privileged = inner.attach_privileged
         self.seconds = 0.0
+
+    def setup(self, game: Any) -> None:
+        setup = getattr(self.inner, "setup", None)
+        if setup is not None:
+            setup(game)
 
     def reset(self, rng: np.random.Generator, n_operators: int) -> None:
         self.seconds = 0.0
@@ -50,22 +60,16 @@ class TimedArbiter(Arbiter):
         self.inner.reset(rng, n_operators)
         self.seconds += time.perf_counter() - t
 
-    def act(self, observation: Any, mask: np.ndarray | None = None) -> int:
+    def act(self, state: Any, mask: np.ndarray | None = None, **observation: Any) -> int:
         t = time.perf_counter()
-        choice = self.inner.act(observation, mask)
+        choice = self.inner.act(state, mask, **observation)
         self.seconds += time.perf_counter() - t
         return choice
 
-    def observe(self, action: int, observation: Any) -> None:
+    def observe(self, action: int, state: Any) -> None:
         t = time.perf_counter()
-        self.inner.observe(action, observation)
+        self.inner.observe(action, state)
         self.seconds += time.perf_counter() - t
-
-    def attach(self, env: Any) -> None:
-        """Hand the game to a privileged inner arbiter (an oracle), as run_episode would."""
-        attach = getattr(self.inner, "attach", None)
-        if attach is not None:
-            attach(env)
 
     @property
     def belief(self) -> dict[str, float] | None:

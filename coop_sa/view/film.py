@@ -1,9 +1,12 @@
 """Episodes as films: frames (scene + side panel) written to an animated GIF or an MP4.
 
-``play --render`` and ``replay --render`` both collect frames through ``Film.add_step`` (the
-game's ``step_frames()`` beside the panel) so that a watched episode looks like the live one.
-GIF needs only Pillow; MP4 uses imageio with the ffmpeg binary that the ``imageio-ffmpeg``
-wheel ships (``pip install 'coop-sa[render]'``), so no system install is needed.
+A ``Film`` is a subscriber of the episode loop: ``play --render`` subscribes it to the live
+episode, ``replay --render`` to the replayed one (whose arbiter repeats the recorded
+beliefs), so a watched episode looks like the live one frame for frame. It reads the game
+through the contract's ``Scene`` and ``Score``; a game without a scene cannot be filmed,
+and ``check_filmable`` says so in one line. GIF needs only Pillow; MP4 uses imageio with
+the ffmpeg binary that the ``imageio-ffmpeg`` wheel ships (``pip install
+'coop-sa[render]'``), so no system install is needed.
 """
 
 from __future__ import annotations
@@ -15,7 +18,8 @@ from typing import Any
 import numpy as np
 
 from coop_sa.errors import CoopSAError, ParameterError, PluginError
-from coop_sa.play.contract import ARBITER
+from coop_sa.play import registry
+from coop_sa.play.contract import ARBITER, Scene, Score, missing
 from coop_sa.view.panel import PanelState, compose, draw_panel
 
 FORMATS = (".gif", ".mp4")
@@ -31,11 +35,53 @@ def check_output(path: str | Path, fps: float) -> Path:
     return out
 
 
-class Film:
-    """Frames of one episode, all of one size."""
+def _lacks(env: Any) -> list[str]:
+    return [m for part in (Scene, Score) for m in missing(env, part)]
 
-    def __init__(self) -> None:
+
+def _cannot(game: str, lacks: list[str]) -> ParameterError:
+    return ParameterError(f"game {game!r} cannot be filmed: it draws no scene (it lacks "
+                          f"{', '.join(lacks)} of coop_sa.play.contract.Scene and Score)")
+
+
+def check_filmable(game: str, game_args: dict) -> None:
+    """One line (``ParameterError``) unless the game ``game`` offers the contract's ``Scene``
+    and ``Score`` (it is built once, with ``game_args``, to be asked)."""
+    env = registry.build("games", game, game_args)
+    lacks = _lacks(env)
+    env.close()
+    if lacks:
+        raise _cannot(game, lacks)
+
+
+def filming_game(game: str, game_args: dict, fps: float) -> Any:
+    """The game ``game`` built with ``game_args`` to be filmed (``render_mode="rgb_array"``
+    and ``fps``, which every game offering ``Scene`` takes), or one line saying it cannot
+    be (``check_filmable``)."""
+    check_filmable(game, game_args)
+    return registry.build("games", game, {**game_args, "render_mode": "rgb_array",
+                                          "fps": max(1, round(fps))})
+
+
+class Film:
+    """Frames of one episode, all of one size; as a subscriber of the episode loop, every
+    step of the episode beside the panel (``chooser``: the arbiter's name there)."""
+
+    def __init__(self, chooser: str = "") -> None:
         self.frames: list[np.ndarray] = []
+        self.chooser = chooser
+        self.env: Any = None
+        self.belief: dict | None = None   # the belief after the last step
+
+    def on_reset(self, start: Any) -> None:
+        lacks = _lacks(start.env)
+        if lacks:
+            raise _cannot(type(start.env.unwrapped).__name__, lacks)
+        self.env, self.belief = start.env, start.belief
+
+    def on_step(self, step: Any) -> None:
+        self.add_game_step(self.env, step.agent, self.chooser, self.belief, step.belief)
+        self.belief = step.belief
 
     def add(self, frame: np.ndarray) -> None:
         self.frames.append(np.ascontiguousarray(frame, dtype=np.uint8))

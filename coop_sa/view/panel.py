@@ -87,15 +87,3 @@ def compose(scene: np.ndarray, panel: np.ndarray) -> np.ndarray:
     out[:scene.shape[0], :scene.shape[1]] = scene
     out[:panel.shape[0], scene.shape[1]:] = panel
     return out
-
-
-def belief_at(beliefs: list[dict], step: int) -> dict[str, float] | None:
-    """The recorded belief in force before step ``step`` (the last ``/belief`` message of an
-    earlier step; ``-1`` is the initial one)."""
-    found = None
-    for msg in beliefs:
-        if msg["step"] < step:
-            found = msg["belief"]
-        else:
-            break
-    return found

@@ -1,12 +1,11 @@
 """The pygame window of ``render_mode="human"``: the game's frames beside the side panel.
 
 Why a module of its own: both games and both person-operators (``operators/human.py``) share one
-window, one frame rate and one way to quit. A game that opens it gives
-
-- ``scene_frame() -> ndarray``: the scene now (RGB, no panel);
-- ``step_frames() -> list[ndarray]``: the animation of its last step, one frame per tick;
-- ``score() -> {name: text}`` and ``watched_arbiter`` (set by ``watch(arbiter)``, which
-  ``coop_sa.play.episode.run_episode`` calls), whose ``belief`` the panel shows.
+window, one frame rate and one way to quit. A game that opens it offers the contract's
+``Scene`` (``scene_frame()``, the scene now; ``step_frames()``, the animation of its last
+step, one frame per tick), ``Score`` and ``LiveView``: its ``live_view()`` is the
+``GameView``, which ``coop_sa.play.episode.run_episode`` subscribes to the episode's events,
+so that the panel shows the arbiter's name and belief without the game holding the arbiter.
 
 Scene pixels are window pixels (the scene is drawn at the window's top left, unscaled), so a
 person-operator can map mouse positions with the game's own pixel <-> world transform.
@@ -105,20 +104,30 @@ class Window:
 
 
 class GameView:
-    """A game's live view: its frames and the panel, in one ``Window`` opened on first use."""
+    """A game's live view: its frames and the panel, in one ``Window`` opened on first use.
+
+    A subscriber of the episode loop: the reset event gives the arbiter's name and belief,
+    every step event the belief after it, so that what the panel shows is the arbiter's as
+    the game draws (the game draws during its steps)."""
 
     def __init__(self, game: str, fps: int = FPS):
         self.game = game
         self.fps = fps
         self.window: Window | None = None
+        self.chooser = ""                           # the arbiter's name
+        self.belief: dict[str, float] | None = None   # its belief after the last event
+
+    def on_reset(self, start: Any) -> None:
+        self.chooser = getattr(start.arbiter, "name", "")
+        self.belief = start.belief
+
+    def on_step(self, step: Any) -> None:
+        self.belief = step.belief
 
     def panel(self, env: Any, turn: str | None = None, hint: str | None = None) -> PanelState:
-        arbiter = getattr(env, "watched_arbiter", None)
-        belief = getattr(arbiter, "belief", None) if arbiter is not None else None
         return PanelState(game=self.game, turn=turn or env.agent_selection,
-                          chooser=getattr(arbiter, "name", "") if arbiter is not None else "",
-                          score=env.score(), belief=dict(belief) if belief else None,
-                          hint=QUIT_HINT if hint is None else hint)
+                          chooser=self.chooser, score=env.score(),
+                          belief=self.belief or None, hint=QUIT_HINT if hint is None else hint)
 
     def open(self) -> Window:
         """The window, opened on first use."""
@@ -151,19 +160,15 @@ class GameView:
 
 class Windowed:
     """What a game with a live window shares (mix into its AEC env before ``AECEnv``): the
-    arbiter whose choices and belief the panel shows, and the window, opened on first use and
-    closed by ``close()``. The game sets ``title``, ``fps`` and ``render_mode``."""
+    window (the contract's ``LiveView``), opened on first use and closed by ``close()``. The
+    game sets ``title``, ``fps`` and ``render_mode``."""
 
     title = "coop-sa"
     fps = FPS
     _view: GameView | None = None
-    watched_arbiter: Any = None
-
-    def watch(self, arbiter: Any) -> None:
-        """Show ``arbiter``'s choices and belief in the window's panel."""
-        self.watched_arbiter = arbiter
 
     def live_view(self) -> GameView:
+        """The window's view (made on first use): the loop subscribes it in human mode."""
         if self._view is None:
             self._view = GameView(self.title, self.fps)
         return self._view

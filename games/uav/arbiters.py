@@ -28,7 +28,7 @@ from games.uav.model import (
     params_of,
 )
 from planners.baselines import AlwaysArbiter, RandomArbiter
-from planners.belief_arbiter import BeliefArbiter, bayes, truth
+from planners.belief_arbiter import BeliefArbiter, OracleArbiter, bayes
 from planners.policies import ExactPolicy, Policy, POMCPPolicy, QMDPPolicy
 from planners.rollout import TableRollout, oracle_rollout
 from planners.value_iteration import VIResult, fully_observable_values, value_iteration
@@ -221,10 +221,10 @@ def uav_exact_arbiter(game_params: dict | UAVParams | None = None, *, horizon: i
                 bayes(on_mismatch))
 
 
-def uav_oracle_arbiter(game_params: dict | UAVParams | None = None) -> BeliefArbiter:
-    """An upper bound: the true fatigue (the attached game's ``current_profiles()``) and the
-    optimal policy of the MDP over (x, fatigue)."""
-    return _uav("uav-oracle", game_params, QMDPPolicy(), truth())
+def uav_oracle_arbiter(game_params: dict | UAVParams | None = None) -> OracleArbiter:
+    """An upper bound: the true fatigue (``current_profiles()`` of the game handed over by
+    ``attach_privileged``) and the optimal policy of the MDP over (x, fatigue)."""
+    return OracleArbiter(cached_momdp(params_of(game_params)), QMDPPolicy(), name="uav-oracle")
 
 
 def always_human(game_params: dict | None = None) -> Arbiter:
