@@ -106,3 +106,20 @@ def test_mp4_film(tmp_path):
     n = sum(1 for _ in reader)
     reader.close()
     assert n > 10
+
+
+def test_a_game_without_a_scene_is_one_line_saying_it_cannot_be_filmed(tmp_path, capsys):
+    """The model game draws no scene (no contract Scene): replay --render and play --render
+    say so in one line each, exit status 2, and write nothing."""
+    logs = tmp_path / "logs"
+    model = ["model", "--op", "human_0=model-operator", "--op", "robot_0=model-operator",
+             "--games", "1", "--no-progress"]
+    assert main(["play", *model, "--record", str(logs)]) == 0
+    capsys.readouterr()
+    assert main(["replay", str(logs), "--render", str(tmp_path / "x.gif")]) == 2
+    assert main(["play", *model, "--render", str(tmp_path / "y.gif"), "--no-record"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 2, err
+    assert all("game 'model' cannot be filmed: it draws no scene" in line for line in err)
+    assert "scene_frame" in err[0] and "Traceback" not in "\n".join(err)
+    assert not (tmp_path / "x.gif").exists() and not (tmp_path / "y.gif").exists()

@@ -19,3 +19,17 @@ def test_first_session_runs_as_written(tmp_path):
     assert "cut.mcap: recovered" in out
     assert out.rstrip().splitlines()[-1].startswith("OK   cut.mcap: 1 episode(s) (1 complete)")
     assert (tmp_path / "estimated.estimate.json").exists()
+
+
+def test_a_subscriber_of_your_own_runs_as_written(tmp_path):
+    import os
+    import subprocess
+    import sys
+
+    block = code_blocks(DOC, "python")[0]
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    proc = subprocess.run([sys.executable, "-c", block], cwd=tmp_path, env=env,
+                          capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    assert "logs/subscribed/ep00000-s0-p" in proc.stdout
+    assert len(list((tmp_path / "logs" / "subscribed").glob("*.mcap"))) == 1

@@ -2,8 +2,8 @@
 
 Why not the ``mcap`` library's ``Writer``: it builds every record field by field in a
 ``BytesIO``, seeking back to fill in each length, behind a dataclass per message. A short
-episode must end its chunk so that a killed run keeps it, and for a 50-step UAV episode
-that record building was 0.07 ms of the recorder's 0.2 ms (docs/recording.md, "Cost").
+episode must end its chunk so that a killed run keeps it, and for a short episode that
+record building was a third of the recorder's cost (docs/recording.md, "Cost").
 This writer writes the same bytes as the library's ``Writer(enable_crcs=True,
 enable_data_crcs=True)`` with its default indexes, given the same chunk compression (a
 test compares the two byte for byte). The records of variable layout written once per
@@ -12,8 +12,9 @@ serialised by the library's own record classes; reading stays with the library
 (``mcap.reader``).
 
 Chunks are compressed with zstd contexts reused for the life of the process (the library
-builds one per chunk, about 0.1 ms): small tables for chunks up to ``SMALL_CHUNK``, which
-is what a cache-cold episode end pays for, level ``ZSTD_LEVEL`` above.
+builds one per chunk, which costs more than compressing a short episode): small tables for
+chunks up to ``SMALL_CHUNK``, which is what a cache-cold episode end pays for, level
+``ZSTD_LEVEL`` above.
 """
 
 from __future__ import annotations
@@ -37,11 +38,11 @@ from mcap.records import (
 )
 
 MAGIC = b"\x89MCAP0\r\n"
-ZSTD_LEVEL = 1   # level 3 (zstd's default) costs 1-2% more of a UAV episode for 2% less size
+ZSTD_LEVEL = 1   # zstd's default, 3, costs more time than the bytes it saves
 SMALL_CHUNK = 64 * 1024
 # For a chunk of one short episode (a few KB): level 1's search with 4 KB tables instead of
-# 64 KB and more. The tables are cold after an episode, so their size is the cost (45 us
-# instead of 59 us for a UAV episode's 6 KB, the same 1.64 KB out).
+# 64 KB and more. The tables are cold after an episode, so their size is the cost (the same
+# bytes out; docs/recording.md, "Cost").
 _SMALL = zstandard.ZstdCompressionParameters(
     window_log=16, hash_log=12, chain_log=12, search_log=1, min_match=5, target_length=0,
     strategy=zstandard.STRATEGY_FAST)

@@ -300,18 +300,6 @@ def read_logs(paths: Sequence[str | Path], skip_bad: bool = False,
 
 
 # replay ----------------------------------------------------------------------------------
-def belief_at(beliefs: list[dict], step: int) -> dict[str, float] | None:
-    """The recorded belief in force before step ``step`` (the last belief recorded at an
-    earlier step; ``-1`` is the initial one)."""
-    found = None
-    for msg in beliefs:
-        if msg["step"] < step:
-            found = msg["belief"]
-        else:
-            break
-    return found
-
-
 class _Record:
     """A recorded episode's steps, for players that repeat them one after another, and a
     subscriber comparing what the replay does with what was recorded. Where the replay
