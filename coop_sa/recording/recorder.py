@@ -47,7 +47,7 @@ from typing import Any
 from coop_sa.errors import CoopSAError, SessionAborted
 from coop_sa.play.agents import Arbiter, OperatorPolicy, operator_of
 from coop_sa.play.contract import ARBITER, EpisodeInfo, offers
-from coop_sa.play.episode import EpisodeResult, EpisodeStart, Step, run_episode
+from coop_sa.play.episode import EpisodeResult, EpisodeStart, Step, keeps_belief, run_episode
 from coop_sa.play.provenance import built_from, code_version, episode_id, players_key
 from coop_sa.recording.format import FORMAT
 from coop_sa.recording.mcap_file import EpisodeFile
@@ -170,11 +170,14 @@ class EpisodeWriter:
         start = self.start
         truth = None   # the start, then after every step; not if the game shared a dict
         if start.profiles is not None and not self._shared_dict(steps):
-            truth = [dict(start.profiles), *(s.profiles for s in steps)]
+            truth = [dict(start.profiles)]
+            truth += [s.profiles for s in steps]
         beliefs = [] if start.belief is None else [
             {"step": -1, "state": start.state, "belief": start.belief}]
-        beliefs += [{"step": i, "state": s.state_after, "belief": s.belief}
-                    for i, s in enumerate(steps) if s.agent != ARBITER and s.belief is not None]
+        if keeps_belief(start.arbiter):   # else every step's is None
+            beliefs += [{"step": i, "state": s.state_after, "belief": s.belief}
+                        for i, s in enumerate(steps)
+                        if s.agent != ARBITER and s.belief is not None]
         self.out.write("/steps", steps_message(steps, self.state, truth, beliefs))
         self.out.write("/episode_end", {**end, "steps": len(steps),
                                         "wall_time_s": time.perf_counter() - self.started})
