@@ -57,9 +57,9 @@ def test_mdp_vi_arbiter_counts_human_steps(tiny):
     assert arb.act("W2|10") == 0
 
 
-def test_oracle_reads_the_attached_truth():
-    """The oracle acts on the game's current_profiles(); a host that does not attach the game
-    gets a line saying the truth is missing."""
+def test_oracle_reads_the_privileged_truth():
+    """The oracle acts on the game's current_profiles() (handed over by attach_privileged);
+    a host that does not hand the game over gets a line saying the truth is missing."""
     gp = {"n_f": 3}
     arb = uav_oracle_arbiter(game_params=gp)
     e = raw_env(**gp)

@@ -73,8 +73,8 @@ def unknown_player(game_params: dict | None = None, **kwargs: Any):
 
 
 def oracle_arbiter(spec: str, game_params: dict | None = None, **kwargs: Any):
-    """The oracle, told the unknown's true identity by the cell's ``unknown_identity`` (the
-    tournament worker's timing wrapper does not forward ``attach(env)``)."""
+    """The oracle, told the unknown's true identity by the cell's ``unknown_identity`` too
+    (``profiles=``), besides the game that ``attach_privileged(env)`` hands it."""
     from planners import model_arbiters
 
     identity = (game_params or {}).get("unknown_identity")
