@@ -328,24 +328,24 @@ def run_episode(env, arbiter: Arbiter, operators: dict[str, OperatorPolicy], see
     """Play one episode; ``operators`` maps agent names (``human_0``...) to policies;
     ``subscribers`` hear its events (the module's docstring). The team reward is the
     arbiter's cumulative reward (every agent gets the same one)."""
-    _refuse_attach(arbiter, operators)
-    env.reset(seed=seed, options=options)
     base = env.unwrapped
     window = ([base.live_view()] if getattr(base, "render_mode", None) == "human"
               and offers(base, LiveView) else [])
     listen = _Listeners([*subscribers, *window])
     result = EpisodeResult(seed=seed, total_reward=0.0)
-    try:
+    try:   # whatever fails, from here on the subscribers hear of it (a file is not left open)
+        _refuse_attach(arbiter, operators)
+        env.reset(seed=seed, options=options)
         _play(env, arbiter, operators, result, listen,
               _start(env, arbiter, operators, seed, options, listen))
+        result.info = dict(base.episode_info()) if offers(base, EpisodeInfo) else {}
+        mismatches = getattr(arbiter, "model_mismatches", None)
+        if mismatches is not None:
+            result.info["model_mismatches"] = int(mismatches)
     except BaseException as exc:
         for on_end in listen.ends:
             on_end(result, exc)
         raise
-    result.info = dict(base.episode_info()) if offers(base, EpisodeInfo) else {}
-    mismatches = getattr(arbiter, "model_mismatches", None)
-    if mismatches is not None:
-        result.info["model_mismatches"] = int(mismatches)
     for on_end in listen.ends:
         on_end(result, None)
     return result
