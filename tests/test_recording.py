@@ -385,3 +385,21 @@ def test_true_profiles_are_read_once_a_step_and_must_be_new_dicts(tmp_path):
     with pytest.raises(CoopSAError, match="same dict object"):
         rec.run_episode(game, RandomArbiter(), ops, seed=7)
     assert not list((tmp_path / "r").glob(".*"))   # the refused episode left no file
+
+
+def test_readers_take_the_format_from_the_format_module_only():
+    """The reader, recovery and Foxglove import the format (version, schemas, columns,
+    errors, serialisation) from coop_sa.recording.format, never from the writer's modules."""
+    import ast
+    from pathlib import Path
+
+    import coop_sa.recording as recording
+
+    folder = Path(recording.__file__).parent
+    writer = {"coop_sa.recording.recorder", "coop_sa.recording.storage",
+              "coop_sa.recording.mcap_file"}
+    for name in ("reader", "recovery", "foxglove"):
+        tree = ast.parse((folder / f"{name}.py").read_text())
+        imported = {n.module for n in ast.walk(tree) if isinstance(n, ast.ImportFrom)}
+        assert "coop_sa.recording.format" in imported, name
+        assert not imported & writer, (name, imported & writer)

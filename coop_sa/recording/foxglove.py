@@ -3,14 +3,16 @@
 Why: a user opens a log in Foxglove and scrubs through an episode in its 3D panel, with the
 arbiter's belief in a Plot panel, instead of reading JSON. Two channels, JSON-encoded:
 
-- ``/foxglove/scene``: one ``foxglove.SceneUpdate`` per step (after the step) with the game's
-  scene, frame ``world``, z up. A game gives its scene as ``scene_primitives()``: a list of
-  ``Primitive`` boxes and spheres (Angry Birds: bodies on the ground plane; UAV: the grid's
-  cells and the UAV). The belief is drawn in the scene too, as bars.
+- ``/foxglove/scene``: one ``foxglove.SceneUpdate`` at the start and after every operator
+  step with the game's scene, frame ``world``, z up. A game gives its scene as
+  ``scene_primitives()`` (the contract's ``FoxgloveScene``): a list of ``Primitive`` boxes
+  and spheres (Angry Birds: bodies on the ground plane; UAV: the grid's cells and the UAV).
+  The belief is drawn in the scene too, as bars.
 - ``/foxglove/belief``: ``coop_sa.BeliefPlot`` messages, ``{"timestamp", "step", "p": {label:
   probability}}`` with labels made path-safe (``human=normal`` -> ``human_normal``), so a
   Plot panel plots ``/foxglove/belief.p.human_normal``.
 
+``FoxgloveChannels`` writes them, a subscriber of the episode loop beside the recorder's.
 The ``foxglove.SceneUpdate`` JSON schema stored with the channel is Foxglove's own, copied
 from their ``@foxglove/schemas`` package (MIT) into ``coop_sa/recording/foxglove_schemas/``.
 """
