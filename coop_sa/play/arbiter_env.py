@@ -25,13 +25,8 @@ from gymnasium import spaces
 
 from coop_sa.errors import ParameterError
 from coop_sa.play.contract import ARBITER, EpisodeInfo, offers
-from coop_sa.play.episode import (
-    identity_options,
-    operator_decides,
-    play_turn,
-    policy_rngs,
-    reset_operators,
-)
+from coop_sa.play.episode import operator_decides, play_turn, policy_rngs, reset_operators
+from coop_sa.play.players import draw_players
 
 
 def arbiter_box(space: spaces.Space) -> spaces.Box:
@@ -128,16 +123,10 @@ class ArbiterEnv(gymnasium.Env):
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         super().reset(seed=seed)
         self.episode_seed = int(self.np_random.integers(2 ** 31 - 1))
-        players = {}
-        for agent in self.agents[1:]:
-            pool = self.pools[agent]
-            k = int(self.np_random.integers(len(pool))) if len(pool) > 1 else 0
-            self.operators[agent] = pool[k]
-            players[agent] = self.names[agent][k]
-        game_options = {"players": players, **(options or {})}
-        for key, value in identity_options(self.operators, players).items():
-            game_options.setdefault(key, value)     # the caller's options win
-        self.game.reset(seed=self.episode_seed, options=game_options)
+        lineup = draw_players({a: self.pools[a] for a in self.agents[1:]}, self.names,
+                              self.np_random)
+        self.operators, players = dict(lineup.operators), lineup.players
+        self.game.reset(seed=self.episode_seed, options=lineup.options(options))
         reset_operators(self.game, self.operators, self.agents[1:],
                         policy_rngs(self.episode_seed, self.agents))
         self.decide = {a: operator_decides(a, p) for a, p in self.operators.items()}
