@@ -170,8 +170,6 @@ def test_tournament_compares_the_arbiters(page):
         rows[a]["mean"] for a in ("alternate", "random", "driver", "assist"))
 
 
-@pytest.mark.xfail(strict=True, reason="replay --render passes fps= to every game; a game "
-                   "whose factory takes no fps ends in a TypeError (issue 19, fixed elsewhere)")
 def test_film(page):
     folder, _ = page
     lane = _game_module(folder)

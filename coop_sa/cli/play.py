@@ -128,12 +128,13 @@ def _view_kwargs(args, game_kwargs: dict, choices: dict[str, list[str]]) -> dict
     elif args.render:
         view["render_mode"] = "rgb_array"
     fps = args.fps or view.get("fps")
+    takes_fps = True
     if args.render:
         from coop_sa.view.film import check_filmable, check_output
 
         check_output(args.render, fps or 15)
-        check_filmable(args.game, game_kwargs)
-    if fps or args.render:
+        takes_fps = check_filmable(args.game, game_kwargs)   # False: it has no frame rate
+    if (fps or args.render) and takes_fps:
         view["fps"] = fps or (30 if view.get("render_mode") == "human" else 15)
     return view
 
@@ -247,7 +248,7 @@ def run(args) -> int:
     if recorder is not None:
         recorder.close()
     if film is not None:
-        film.save(args.render, view["fps"])
+        film.save(args.render, view.get("fps", args.fps or 15))
     summary = _summary(args, env, choices, metric, totals, values, infos, by_identity)
     if args.json:
         print(json.dumps(summary))

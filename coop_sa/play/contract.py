@@ -93,8 +93,8 @@ class Scene(Protocol):
     """Pictures of the game, for the window (``render_mode="human"``) and for films
     (``coop-sa replay LOG --render OUT.gif``). A game without them cannot be filmed. A game
     that offers them takes ``render_mode="rgb_array"`` (films) or ``"human"`` (its window)
-    and ``fps=N`` (the display ticks per second ``step_frames()`` draws) as keyword
-    arguments of its factory."""
+    as a keyword argument of its factory, and, if its ``metadata`` declares a frame rate
+    (``"render_fps"``), ``fps=N``: the display ticks per second ``step_frames()`` draws."""
 
     def scene_frame(self) -> Any:
         """The scene now, as an RGB ``numpy`` array (height x width x 3, uint8), no panel;

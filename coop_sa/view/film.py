@@ -44,23 +44,27 @@ def _cannot(game: str, lacks: list[str]) -> ParameterError:
                           f"{', '.join(lacks)} of coop_sa.play.contract.Scene and Score)")
 
 
-def check_filmable(game: str, game_args: dict) -> None:
+def check_filmable(game: str, game_args: dict) -> bool:
     """One line (``ParameterError``) unless the game ``game`` offers the contract's ``Scene``
-    and ``Score`` (it is built once, with ``game_args``, to be asked)."""
+    and ``Score`` (it is built once, with ``game_args``, to be asked); whether it takes
+    ``fps=``: a game whose metadata declares a frame rate (PettingZoo's ``render_fps``)
+    draws ``step_frames()`` at the rate it is given."""
     env = registry.build("games", game, game_args)
     lacks = _lacks(env)
+    takes_fps = "render_fps" in getattr(env.unwrapped, "metadata", {})
     env.close()
     if lacks:
         raise _cannot(game, lacks)
+    return takes_fps
 
 
 def filming_game(game: str, game_args: dict, fps: float) -> Any:
-    """The game ``game`` built with ``game_args`` to be filmed (``render_mode="rgb_array"``
-    and ``fps``, which every game offering ``Scene`` takes), or one line saying it cannot
-    be (``check_filmable``)."""
-    check_filmable(game, game_args)
-    return registry.build("games", game, {**game_args, "render_mode": "rgb_array",
-                                          "fps": max(1, round(fps))})
+    """The game ``game`` built with ``game_args`` to be filmed (``render_mode="rgb_array"``,
+    and ``fps`` if it takes one), or one line saying it cannot be (``check_filmable``)."""
+    view: dict[str, Any] = {"render_mode": "rgb_array"}
+    if check_filmable(game, game_args):
+        view["fps"] = max(1, round(fps))
+    return registry.build("games", game, {**game_args, **view})
 
 
 class Film:
