@@ -273,7 +273,7 @@ def _aborted(args, env, recorder, finished: int) -> int:
     return 0
 
 
-def _finite(x: float) -> float | None:
+def _or_null(x: float) -> float | None:
     """JSON has no nan: an interval that does not exist (one game) is null."""
     return x if math.isfinite(x) else None
 
@@ -291,12 +291,12 @@ def _summary(args, env, choices: dict[str, list[str]], metric: str, totals: list
     groups = {}
     for k, v in by_identity.items():
         m, _, h = mean_ci(v)
-        groups[k] = {"games": len(v), "mean": m, "ci95": _finite(h)}
+        groups[k] = {"games": len(v), "mean": m, "ci95": _or_null(h)}
     return {"game": args.game, "arbiter": args.arbiter, "operators": choices,
             "games": len(values), "seed": args.seed, "metric": metric, "metric_name": name,
             "mean_reward": mean_ci(totals)[0],
-            f"mean_{name}": mean, "ci95": _finite(half), "ci95_low": _finite(low),
-            "ci95_high": _finite(high), "bounds": list(bounds) if bounds else None,
+            f"mean_{name}": mean, "ci95": _or_null(half), "ci95_low": _or_null(low),
+            "ci95_high": _or_null(high), "bounds": list(bounds) if bounds else None,
             "rewards": totals, "values": values,
             "model_mismatches": [i.get("model_mismatches") for i in infos],
             "by_players": groups}
