@@ -193,6 +193,16 @@ def _pools(args, agents: list[str], choices: dict[str, list[str]],
     return {a: [built[a][n] for n in choices[a]] for a in agents}
 
 
+def _game_kwargs(args) -> dict[str, Any]:
+    """The game's keyword arguments: ``--game-arg`` values, then ``--level``/``--level-set``."""
+    kwargs = {k: _value(v, f"--game-arg {k}") for k, v in _pairs(args.game_arg, "--game-arg")}
+    if args.level:
+        kwargs["level"] = args.level
+    if args.level_set:
+        kwargs["level_set"] = args.level_set
+    return kwargs
+
+
 def run(args) -> int:
     from tqdm import tqdm
 
@@ -200,11 +210,7 @@ def run(args) -> int:
         raise ParameterError(f"--games must be >= 1, got {args.games}")
     if os.getcwd() not in sys.path:    # a user's own module:Class may sit in the cwd
         sys.path.append(os.getcwd())
-    game_kwargs = {k: _value(v, f"--game-arg {k}") for k, v in _pairs(args.game_arg, "--game-arg")}
-    if args.level:
-        game_kwargs["level"] = args.level
-    if args.level_set:
-        game_kwargs["level_set"] = args.level_set
+    game_kwargs = _game_kwargs(args)
     choices = _operator_choices(args)
     view = _view_kwargs(args, game_kwargs, choices)
     env = registry.build("games", args.game, {**game_kwargs, **view})

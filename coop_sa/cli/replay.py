@@ -37,6 +37,28 @@ def register(sub) -> None:
                    help="print episodes, steps, players and mean return (default action)")
     p.add_argument("--estimate", metavar="OUT.toml", default=None,
                    help="write the estimated chains as a TOML model spec")
+    _add_estimate_options(p)
+    p.add_argument("--include-incomplete", action="store_true",
+                   help="also count episodes with no /episode_end (salvaged from a killed run)")
+    p.add_argument("--skip-bad", action="store_true",
+                   help="skip damaged files (one line each on stderr) instead of stopping")
+    p.add_argument("--verify", action="store_true",
+                   help="re-play every episode from its seed and actions in its recorded game "
+                        "and report any difference")
+    p.add_argument("--render", metavar="OUT.gif", default=None,
+                   help="re-simulate one episode (--episode) and write it as a film (.gif or "
+                        ".mp4): every shot's flight, every move, beside the side panel")
+    p.add_argument("--episode", type=int, default=0, metavar="N",
+                   help="which episode --render films, counting from 0 over the logs given "
+                        "(default 0)")
+    p.add_argument("--fps", type=float, default=15,
+                   help="frames per simulated second of the --render film (default 15)")
+    p.add_argument("--json", action="store_true", help="print the summary as JSON")
+    p.set_defaults(func=run)
+
+
+def _add_estimate_options(p) -> None:
+    """The options of ``--estimate``: prior, support, level, template, hidden and EM ones."""
     p.add_argument("--prior", type=float, default=DEFAULT_PRIOR,
                    help=f"symmetric Dirichlet prior per row entry (default {DEFAULT_PRIOR})")
     p.add_argument("--support", choices=SUPPORTS, default="observed",
@@ -70,23 +92,6 @@ def register(sub) -> None:
     p.add_argument("--report", metavar="OUT.json", default=None,
                    help="where the JSON report goes (default: OUT.estimate.json beside the "
                         "spec)")
-    p.add_argument("--include-incomplete", action="store_true",
-                   help="also count episodes with no /episode_end (salvaged from a killed run)")
-    p.add_argument("--skip-bad", action="store_true",
-                   help="skip damaged files (one line each on stderr) instead of stopping")
-    p.add_argument("--verify", action="store_true",
-                   help="re-play every episode from its seed and actions in its recorded game "
-                        "and report any difference")
-    p.add_argument("--render", metavar="OUT.gif", default=None,
-                   help="re-simulate one episode (--episode) and write it as a film (.gif or "
-                        ".mp4): every shot's flight, every move, beside the side panel")
-    p.add_argument("--episode", type=int, default=0, metavar="N",
-                   help="which episode --render films, counting from 0 over the logs given "
-                        "(default 0)")
-    p.add_argument("--fps", type=float, default=15,
-                   help="frames per simulated second of the --render film (default 15)")
-    p.add_argument("--json", action="store_true", help="print the summary as JSON")
-    p.set_defaults(func=run)
 
 
 def _mean_se(values: list[float]) -> tuple[float, float | None]:
