@@ -1,17 +1,10 @@
 """Compiled inner loop of POMCP for tabular MOMDPs (see ``planners.pomcp``).
 
-The search tree lives in preallocated numpy arrays (struct of arrays) so that numba can run
-whole batches of simulations without touching Python. Node 0 is always the root.
-
-V nodes (histories ending in an observation): ``v_x`` observable state, ``v_n`` visits,
-``v_sib`` next sibling under the same Q node, ``v_phead``/``v_pcount`` particle list,
-``v_val`` the leaf estimate it got when it was expanded, ``v_b[v*H:(v+1)*H]`` its exact belief
-(with node beliefs on). Q nodes (history + action), index ``v * A + a``: ``q_n`` visits,
-``q_v`` value (mean return, or the Bellman backup), ``q_head`` first child V node,
-``q_o``/``q_k`` its outcome table (with node beliefs on; -1 = not built yet). Outcomes, one per
-reachable next observable state: ``o_x``, ``o_p`` = P(x' | b, a), ``o_r`` = E[r | x'],
-``o_child`` (V node or -1), ``o_b`` posterior belief, ``o_val`` QMDP value (nan if unused).
-``counts = [n_v, n_p, n_o]`` nodes, particles and outcomes used.
+The kernels read the named tuples of ``planners._pomcp_arrays`` (the model, the search
+options, the root of one search, the tree and one simulation's scratch buffers; that module
+names every array). The search tree lives in preallocated numpy arrays (struct of arrays) so
+that numba can run whole batches of simulations without touching Python. Node 0 is always
+the root.
 
 Every random draw comes from the ``numpy.random.Generator`` passed in (numba supports it
 natively, so the Python and compiled draws share one stream). All functions are cached on
@@ -47,23 +40,26 @@ def run_cumsum(ptr: np.ndarray, prob: np.ndarray) -> np.ndarray:
     return cum - before
 
 
-@nb.njit(cache=True)
-def rollout(rng, ptr, next_x, next_h, cum, reward, terminal, X, H, A, discount, x, h,
-            steps, use_table, rollout_cdf):
-    """Discounted return of at most ``steps`` steps of the rollout policy from (x, h).
+@nb.njit(cache=True, inline="always")
+def rollout(rng, model, search, x, h, steps):
+    """Discounted return of at most ``steps`` steps of the rollout policy from (x, h). (Like
+    every kernel here it takes the arrays out of the tuples before its loop: see
+    ``simulate``.)
 
     The uniform policy takes its action and the transition from one draw u: a = floor(u A)
     and the fractional part u A - a, which is again uniform and independent of a."""
+    ptr, next_x, next_h, _, cum, reward, terminal, X, H, A = model
+    cdf, discount, use_table = search.rollout_cdf, search.discount, search.use_table
     total = 0.0
     disc = 1.0
-    full_state = rollout_cdf.shape[0] == X * H   # a table over (x, h), else over x
+    full_state = cdf.shape[0] == X * H   # a table over (x, h), else over x
     for _ in range(steps):
         if use_table:
             row = x * H + h if full_state else x
             u = rng.random()
             a = A - 1
             for b in range(A - 1):
-                if u < rollout_cdf[row, b]:
+                if u < cdf[row, b]:
                     a = b
                     break
             u = rng.random()
@@ -126,14 +122,14 @@ def _new_vnode(x, A, counts, v_x, v_n, v_sib, v_phead, v_pcount, q_n, q_v, q_hea
 
 
 @nb.njit(cache=True)
-def init_root(x, A, counts, v_x, v_n, v_sib, v_phead, v_pcount, q_n, q_v, q_head, q_o):
-    counts[0] = 0
-    counts[1] = 0
-    counts[2] = 0
-    _new_vnode(x, A, counts, v_x, v_n, v_sib, v_phead, v_pcount, q_n, q_v, q_head, q_o)
+def init_root(x, A, tree):
+    """An empty tree: node 0 at observable state x."""
+    tree.counts[:] = 0
+    _new_vnode(x, A, tree.counts, tree.v_x, tree.v_n, tree.v_sib, tree.v_phead, tree.v_pcount,
+               tree.q_n, tree.q_v, tree.q_head, tree.q_o)
 
 
-# leaf value estimates (``POMCP(leaf=...)``)
+# leaf value estimates (``POMCPConfig.leaf``)
 LEAF_ROLLOUT, LEAF_CONSTANT, LEAF_FO_VALUE, LEAF_QMDP = 0, 1, 2, 3
 
 
@@ -207,14 +203,16 @@ def _bellman_q(q, A, discount, terminal, use_prior, q_n, q_v, v_val, q_o, q_k, o
 
 
 @nb.njit(cache=True)
-def _outcomes(q, v, x, a, t, ptr, next_x, next_h, prob, reward, X, H, leaf_kind, v_fo,
-              counts, v_b, q_o, q_k, o_x, o_p, o_r, o_child, o_b, o_val, s_x, s_joint, s_r):
+def _outcomes(q, v, x, a, t, model, leaf_kind, v_fo, counts, v_b, q_o, q_k, o_x, o_p, o_r,
+              o_child, o_b, o_val, scratch):
     """The outcome table of Q node q = (v, a): every next observable state with P(x' | b_v, a),
-    E[r | x'], its posterior belief (the one Bayes update, coop_sa.formalism.belief) and, for QMDP
-    leaves, its QMDP value."""
-    n_x = successor_beliefs_into(ptr, next_x, next_h, prob, reward, X, H, a, x,
-                                 v_b[v * H:(v + 1) * H], s_x, s_joint, s_r)
-    xs, joint, rsum = s_x, s_joint, s_r
+    E[r | x'], its posterior belief (the one Bayes update, coop_sa.formalism.belief) and, for
+    QMDP leaves, its QMDP value."""
+    H = model.H
+    xs, joint, rsum = scratch.s_x, scratch.s_joint, scratch.s_r
+    n_x = successor_beliefs_into(model.ptr, model.next_x, model.next_h, model.prob,
+                                 model.reward, model.X, H, a, x, v_b[v * H:(v + 1) * H], xs,
+                                 joint, rsum)
     start = counts[2]
     n = 0
     for i in range(n_x):
@@ -237,29 +235,32 @@ def _outcomes(q, v, x, a, t, ptr, next_x, next_h, prob, reward, X, H, leaf_kind,
 
 
 @nb.njit(cache=True)
-def simulate(n_sims, rng, ptr, next_x, next_h, prob, cum, reward, terminal, X, H, A,
-             c, discount, max_depth, t0, belief_cdf, root_particles, use_particles,
-             use_table, rollout_cdf, leaf_kind, leaf_constant, v_fo, q_fo, use_prior,
-             prior_n, node_beliefs, bellman, fan_out,
-             counts, v_x, v_n, v_sib, v_phead, v_pcount, v_val, v_b, q_n, q_v, q_head,
-             q_o, q_k, o_x, o_p, o_r, o_child, o_b, o_val, p_h, p_next,
-             path_v, path_q, path_r, s_x, s_joint, s_r):
+def simulate(n_sims, rng, model, search, root, tree, scratch):
     """Run up to n_sims simulations from the root (node 0). Stops early, returning the number
     done, when the node, outcome or particle arrays are full (the caller grows them and calls
-    again). ``t0`` is the steps taken at the root (for time-indexed value tables); ``s_*``
-    are scratch buffers for one outcome table (rows >= H x the most entries of any key)."""
-    cap_v = v_x.shape[0]
-    cap_p = p_h.shape[0]
-    cap_o = o_x.shape[0]
-    root_x = v_x[0]
-    n_root_p = root_particles.shape[0]
+    again).
+
+    One function of about 100 lines, on purpose (measured on the simple model, one process,
+    best of 30 alternating batches): a version split into inlined helpers that took the tree
+    tuple (descend, expand, leaf, backup) ran 13-20x slower, since numba counts references to
+    every array of a tuple it hands to a helper, per call, inside the loop; helpers taking the
+    arrays instead would need 20-40 arguments each; and even the two small helpers of the
+    root draw and the particle list cost 2-4 %. So the tuples are unpacked once, here, and
+    the loop calls only helpers of a few arrays."""
+    ptr, next_x, next_h, prob, cum, reward, terminal, X, H, A = model
+    (c, discount, use_particles, _, _, leaf_kind, leaf_constant, v_fo, q_fo, use_prior,
+     prior_n, node_beliefs, bellman, fan_out) = search
+    t0, max_depth, belief_cdf, root_particles = root
+    (counts, v_x, v_n, v_sib, v_phead, v_pcount, v_val, v_b, q_n, q_v, q_head, q_o, q_k, o_x,
+     o_p, o_r, o_child, o_b, o_val, p_h, p_next) = tree
+    path_v, path_q, path_r = scratch.path_v, scratch.path_q, scratch.path_r
     root_b = v_b[0:H].copy()
     for sim in range(n_sims):
-        if counts[0] + 1 > cap_v or (use_particles and counts[1] + 1 > cap_p) or (
-                node_beliefs and counts[2] + max_depth * fan_out > cap_o):
+        if counts[0] + 1 > v_x.shape[0] or (use_particles and counts[1] + 1 > p_h.shape[0]) or (
+                node_beliefs and counts[2] + max_depth * fan_out > o_x.shape[0]):
             return sim
-        # state sampled from the root belief: x is known, h ~ b (exact) or a root particle
-        if use_particles:
+        if use_particles:      # h from the root belief: a root particle, or h ~ b
+            n_root_p = root_particles.shape[0]
             i = int(rng.random() * n_root_p)
             h = root_particles[i if i < n_root_p else n_root_p - 1]
         else:
@@ -269,33 +270,30 @@ def simulate(n_sims, rng, ptr, next_x, next_h, prob, cum, reward, terminal, X, H
                 if u < belief_cdf[hh]:
                     h = hh
                     break
-        x = root_x
+        x = v_x[0]
         v = 0
         depth = 0
-        length = 0
         leaf = 0.0
         while depth < max_depth:
             a = _ucb(rng, v, A, c, v_n, q_n, q_v)
             q = v * A + a
             if node_beliefs and q_o[q] == -1:
-                _outcomes(q, v, x, a, t0 + depth, ptr, next_x, next_h, prob, reward, X, H,
-                          leaf_kind, v_fo, counts, v_b, q_o, q_k, o_x, o_p, o_r, o_child, o_b,
-                          o_val, s_x, s_joint, s_r)
+                _outcomes(q, v, x, a, t0 + depth, model, leaf_kind, v_fo, counts, v_b, q_o, q_k,
+                          o_x, o_p, o_r, o_child, o_b, o_val, scratch)
             j = _pick_entry(ptr, cum, (a * X + x) * H + h, rng.random())
             x2 = next_x[j]
             h2 = next_h[j]
-            path_v[length] = v
-            path_q[length] = q
-            path_r[length] = reward[j]
-            length += 1
+            path_v[depth] = v
+            path_q[depth] = q
+            path_r[depth] = reward[j]
             depth += 1
             if terminal[x2]:
                 break
             child = q_head[q]
             while child != -1 and v_x[child] != x2:
                 child = v_sib[child]
-            expanded = False
-            if child == -1:
+            expanded = child == -1
+            if expanded:
                 child = _new_vnode(x2, A, counts, v_x, v_n, v_sib, v_phead, v_pcount,
                                    q_n, q_v, q_head, q_o)
                 v_sib[child] = q_head[q]
@@ -305,7 +303,6 @@ def simulate(n_sims, rng, ptr, next_x, next_h, prob, cum, reward, terminal, X, H
                         if o_x[k] == x2:
                             o_child[k] = child
                             v_b[child * H:(child + 1) * H] = o_b[k * H:(k + 1) * H]
-                expanded = True
             if use_particles and depth == 1:
                 p = counts[1]
                 counts[1] = p + 1
@@ -321,8 +318,7 @@ def simulate(n_sims, rng, ptr, next_x, next_h, prob, cum, reward, terminal, X, H
                                  q_v)
                     v_n[child] = A * prior_n
                 if leaf_kind == LEAF_ROLLOUT:
-                    leaf = rollout(rng, ptr, next_x, next_h, cum, reward, terminal, X, H, A,
-                                   discount, x2, h2, max_depth - depth, use_table, rollout_cdf)
+                    leaf = rollout(rng, model, search, x2, h2, max_depth - depth)
                 elif leaf_kind == LEAF_CONSTANT:
                     leaf = leaf_constant
                 elif leaf_kind == LEAF_FO_VALUE:
@@ -335,7 +331,7 @@ def simulate(n_sims, rng, ptr, next_x, next_h, prob, cum, reward, terminal, X, H
             x = x2
             h = h2
         g = leaf
-        for i in range(length - 1, -1, -1):
+        for i in range(depth - 1, -1, -1):
             g = path_r[i] + discount * g
             q = path_q[i]
             q_n[q] += 1
@@ -369,26 +365,26 @@ def node_particles(v, v_phead, v_pcount, p_h, p_next):
 
 
 @nb.njit(cache=True)
-def compact(new_root, A, H, counts, v_x, v_n, v_sib, v_val, v_b, q_n, q_v, q_head, q_o, q_k,
-            o_x, o_p, o_r, o_child, o_b, o_val,
-            d_x, d_n, d_sib, d_phead, d_pcount, d_val, d_b, d_qn, d_qv, d_qhead, d_qo, d_qk,
-            d_ox, d_op, d_or, d_ochild, d_ob, d_oval):
-    """Copy the subtree under ``new_root`` into the destination arrays, breadth first, with
-    ``new_root`` at index 0, outcome tables included (their child links renumbered).
-    Particles are dropped (the caller keeps the root's). Returns (nodes, outcomes) copied."""
-    order = np.empty(counts[0], dtype=np.int64)
-    new_index = np.full(counts[0], -1, dtype=np.int64)
+def _copy_nodes(new_root, A, H, src, dst, order, new_index):
+    """The V and Q nodes of the subtree under ``new_root``, breadth first into ``dst``
+    (``order[i]`` the source of node i, ``new_index`` the inverse); returns their number.
+    (The arrays are taken out of the tuples before the loops, as in ``simulate``.)"""
+    s_x, s_n, s_sib, s_val, s_b, s_qn, s_qv, s_qhead = (
+        src.v_x, src.v_n, src.v_sib, src.v_val, src.v_b, src.q_n, src.q_v, src.q_head)
+    d_x, d_n, d_sib, d_phead, d_pcount, d_val, d_b, d_qn, d_qv, d_qhead = (
+        dst.v_x, dst.v_n, dst.v_sib, dst.v_phead, dst.v_pcount, dst.v_val, dst.v_b, dst.q_n,
+        dst.q_v, dst.q_head)
     order[0] = new_root
     new_index[new_root] = 0
     n = 1
     i = 0
     while i < n:
         old = order[i]
-        d_x[i] = v_x[old]
-        d_n[i] = v_n[old]
-        d_val[i] = v_val[old]
-        if d_b.shape[0] >= (i + 1) * H and v_b.shape[0] >= (old + 1) * H:   # node beliefs
-            d_b[i * H:(i + 1) * H] = v_b[old * H:(old + 1) * H]
+        d_x[i] = s_x[old]
+        d_n[i] = s_n[old]
+        d_val[i] = s_val[old]
+        if d_b.shape[0] >= (i + 1) * H and s_b.shape[0] >= (old + 1) * H:
+            d_b[i * H:(i + 1) * H] = s_b[old * H:(old + 1) * H]   # node beliefs
         d_phead[i] = -1
         d_pcount[i] = 0
         if i == 0:
@@ -396,9 +392,9 @@ def compact(new_root, A, H, counts, v_x, v_n, v_sib, v_val, v_b, q_n, q_v, q_hea
         for a in range(A):
             qo = old * A + a
             qn = i * A + a
-            d_qn[qn] = q_n[qo]
-            d_qv[qn] = q_v[qo]
-            child = q_head[qo]
+            d_qn[qn] = s_qn[qo]
+            d_qv[qn] = s_qv[qo]
+            child = s_qhead[qo]
             prev = -1
             d_qhead[qn] = -1
             while child != -1:
@@ -411,36 +407,59 @@ def compact(new_root, A, H, counts, v_x, v_n, v_sib, v_val, v_b, q_n, q_v, q_hea
                 d_sib[n] = -1
                 prev = n
                 n += 1
-                child = v_sib[child]
+                child = s_sib[child]
         i += 1
+    return n
+
+
+@nb.njit(cache=True)
+def _copy_outcomes(n, A, H, src, dst, order, new_index):
+    """The outcome tables of the n copied nodes, child links renumbered; returns their
+    number."""
+    s_qo, s_qk, s_ox, s_op, s_or, s_ochild, s_ob, s_oval = (
+        src.q_o, src.q_k, src.o_x, src.o_p, src.o_r, src.o_child, src.o_b, src.o_val)
+    d_qo, d_qk, d_ox, d_op, d_or, d_ochild, d_ob, d_oval = (
+        dst.q_o, dst.q_k, dst.o_x, dst.o_p, dst.o_r, dst.o_child, dst.o_b, dst.o_val)
     m = 0
     for i in range(n):
         old = order[i]
         for a in range(A):
             qo = old * A + a
             qn = i * A + a
-            if q_o[qo] == -1:
+            if s_qo[qo] == -1:
                 d_qo[qn] = -1
                 d_qk[qn] = 0
                 continue
             d_qo[qn] = m
-            d_qk[qn] = q_k[qo]
-            for k in range(q_o[qo], q_o[qo] + q_k[qo]):
-                d_ox[m] = o_x[k]
-                d_op[m] = o_p[k]
-                d_or[m] = o_r[k]
-                d_ochild[m] = new_index[o_child[k]] if o_child[k] != -1 else -1
-                d_ob[m * H:(m + 1) * H] = o_b[k * H:(k + 1) * H]
-                d_oval[m] = o_val[k]
+            d_qk[qn] = s_qk[qo]
+            for k in range(s_qo[qo], s_qo[qo] + s_qk[qo]):
+                d_ox[m] = s_ox[k]
+                d_op[m] = s_op[k]
+                d_or[m] = s_or[k]
+                d_ochild[m] = new_index[s_ochild[k]] if s_ochild[k] != -1 else -1
+                d_ob[m * H:(m + 1) * H] = s_ob[k * H:(k + 1) * H]
+                d_oval[m] = s_oval[k]
                 m += 1
-    return n, m
+    return m
 
 
 @nb.njit(cache=True)
-def rejection_particles(rng, ptr, next_x, next_h, cum, X, H, a, x, x_next, source, want,
-                        max_attempts):
+def compact(new_root, A, H, src, dst):
+    """Copy the subtree under ``new_root`` from ``src`` into ``dst``, breadth first, with
+    ``new_root`` at index 0, outcome tables included (their child links renumbered).
+    Particles are dropped (the caller keeps the root's). Returns (nodes, outcomes) copied."""
+    order = np.empty(src.counts[0], dtype=np.int64)
+    new_index = np.full(src.counts[0], -1, dtype=np.int64)
+    n = _copy_nodes(new_root, A, H, src, dst, order, new_index)
+    return n, _copy_outcomes(n, A, H, src, dst, order, new_index)
+
+
+@nb.njit(cache=True)
+def rejection_particles(rng, model, a, x, x_next, source, want, max_attempts):
     """Up to ``want`` posterior particles after (x, a, x_next): draw h from ``source``, step,
     keep h' when the observation matches. Returns the accepted particles."""
+    ptr, cum, next_x, next_h, X, H = model.ptr, model.cum, model.next_x, model.next_h, model.X, \
+        model.H
     out = np.empty(want, dtype=np.int64)
     got = 0
     n_src = source.shape[0]
