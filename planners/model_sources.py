@@ -55,7 +55,7 @@ def resolve_model(spec: str | os.PathLike | None, system: SASystem | None,
                   model: TabularMOMDP | None, game_params: dict | None, who: str
                   ) -> tuple[SASystem | None, TabularMOMDP | None]:
     """(system, MOMDP) from ``spec`` / ``system`` / ``model`` or the game parameter ``spec``;
-    (None, None) if nothing was given (the arbiter then asks the game at ``attach``)."""
+    (None, None) if nothing was given (the arbiter then takes the game's at ``setup``)."""
     if sum(v is not None for v in (spec, system, model)) > 1:
         raise ParameterError(f"{who}: give one of spec=, system=, model=")
     if model is not None:

@@ -128,11 +128,13 @@ def _view_kwargs(args, game_kwargs: dict, choices: dict[str, list[str]]) -> dict
     elif args.render:
         view["render_mode"] = "rgb_array"
     fps = args.fps or view.get("fps")
+    takes_fps = True
     if args.render:
-        from coop_sa.view.film import check_output
+        from coop_sa.view.film import check_filmable, check_output
 
         check_output(args.render, fps or 15)
-    if fps or args.render:
+        takes_fps = check_filmable(args.game, game_kwargs)   # False: it has no frame rate
+    if (fps or args.render) and takes_fps:
         view["fps"] = fps or (30 if view.get("render_mode") == "human" else 15)
     return view
 
@@ -191,6 +193,16 @@ def _pools(args, agents: list[str], choices: dict[str, list[str]],
     return {a: [built[a][n] for n in choices[a]] for a in agents}
 
 
+def _game_kwargs(args) -> dict[str, Any]:
+    """The game's keyword arguments: ``--game-arg`` values, then ``--level``/``--level-set``."""
+    kwargs = {k: _value(v, f"--game-arg {k}") for k, v in _pairs(args.game_arg, "--game-arg")}
+    if args.level:
+        kwargs["level"] = args.level
+    if args.level_set:
+        kwargs["level_set"] = args.level_set
+    return kwargs
+
+
 def run(args) -> int:
     from tqdm import tqdm
 
@@ -198,11 +210,7 @@ def run(args) -> int:
         raise ParameterError(f"--games must be >= 1, got {args.games}")
     if os.getcwd() not in sys.path:    # a user's own module:Class may sit in the cwd
         sys.path.append(os.getcwd())
-    game_kwargs = {k: _value(v, f"--game-arg {k}") for k, v in _pairs(args.game_arg, "--game-arg")}
-    if args.level:
-        game_kwargs["level"] = args.level
-    if args.level_set:
-        game_kwargs["level_set"] = args.level_set
+    game_kwargs = _game_kwargs(args)
     choices = _operator_choices(args)
     view = _view_kwargs(args, game_kwargs, choices)
     env = registry.build("games", args.game, {**game_kwargs, **view})
@@ -228,13 +236,13 @@ def run(args) -> int:
             seed = args.seed + i
             lineup = draw_players(pools, choices, draw)
             operators, players, options = lineup.operators, lineup.players, lineup.options()
-            on_step = None
-            if args.render and i == 0:
-                film, on_step = _filming(arbiter)
+            filming = args.render and i == 0
+            if filming:
+                film = _film(arbiter)
             if view.get("render_mode") != "human" and hasattr(env.unwrapped, "film_shots"):
-                env.unwrapped.film_shots = on_step is not None   # only a film shows them
-            result = run_recorded(recorder, env, arbiter, operators, seed, on_step=on_step,
-                                  options=options)
+                env.unwrapped.film_shots = filming   # only a film shows them
+            result = run_recorded(recorder, env, arbiter, operators, seed, options=options,
+                                  subscribers=(film,) if filming else ())
             totals.append(result.total_reward)
             values.append(episode_metric(result, metric, args.game))
             infos.append(result.info)
@@ -246,7 +254,7 @@ def run(args) -> int:
     if recorder is not None:
         recorder.close()
     if film is not None:
-        film.save(args.render, view["fps"])
+        film.save(args.render, view.get("fps", args.fps or 15))
     summary = _summary(args, env, choices, metric, totals, values, infos, by_identity)
     if args.json:
         print(json.dumps(summary))
@@ -271,7 +279,7 @@ def _aborted(args, env, recorder, finished: int) -> int:
     return 0
 
 
-def _finite(x: float) -> float | None:
+def _or_null(x: float) -> float | None:
     """JSON has no nan: an interval that does not exist (one game) is null."""
     return x if math.isfinite(x) else None
 
@@ -289,12 +297,12 @@ def _summary(args, env, choices: dict[str, list[str]], metric: str, totals: list
     groups = {}
     for k, v in by_identity.items():
         m, _, h = mean_ci(v)
-        groups[k] = {"games": len(v), "mean": m, "ci95": _finite(h)}
+        groups[k] = {"games": len(v), "mean": m, "ci95": _or_null(h)}
     return {"game": args.game, "arbiter": args.arbiter, "operators": choices,
             "games": len(values), "seed": args.seed, "metric": metric, "metric_name": name,
             "mean_reward": mean_ci(totals)[0],
-            f"mean_{name}": mean, "ci95": _finite(half), "ci95_low": _finite(low),
-            "ci95_high": _finite(high), "bounds": list(bounds) if bounds else None,
+            f"mean_{name}": mean, "ci95": _or_null(half), "ci95_low": _or_null(low),
+            "ci95_high": _or_null(high), "bounds": list(bounds) if bounds else None,
             "rewards": totals, "values": values,
             "model_mismatches": [i.get("model_mismatches") for i in infos],
             "by_players": groups}
@@ -325,20 +333,9 @@ def _print_summary(args, s: dict[str, Any], choices: dict[str, list[str]],
         print(mismatches)
 
 
-def _filming(arbiter):
-    """A film and the ``on_step`` hook that adds every step of an episode to it."""
+def _film(arbiter):
+    """A film of an episode (a subscriber), its panel naming the arbiter as the recording
+    logs it and replay shows it."""
     from coop_sa.view.film import Film
 
-    film = Film()
-    seen: dict[str, Any] = {"belief": None}
-    chooser = built_from(arbiter)["name"]    # the name the recording logs, as replay shows it
-
-    def on_step(step, env) -> None:
-        belief = arbiter.belief
-        after = dict(belief) if belief else None
-        if not film.frames:
-            seen["belief"] = after
-        film.add_game_step(env, step.agent, chooser, seen["belief"], after)
-        seen["belief"] = after
-
-    return film, on_step
+    return Film(chooser=built_from(arbiter)["name"])

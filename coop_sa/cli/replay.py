@@ -37,6 +37,28 @@ def register(sub) -> None:
                    help="print episodes, steps, players and mean return (default action)")
     p.add_argument("--estimate", metavar="OUT.toml", default=None,
                    help="write the estimated chains as a TOML model spec")
+    _add_estimate_options(p)
+    p.add_argument("--include-incomplete", action="store_true",
+                   help="also count episodes with no /episode_end (salvaged from a killed run)")
+    p.add_argument("--skip-bad", action="store_true",
+                   help="skip damaged files (one line each on stderr) instead of stopping")
+    p.add_argument("--verify", action="store_true",
+                   help="re-play every episode from its seed and actions in its recorded game "
+                        "and report any difference")
+    p.add_argument("--render", metavar="OUT.gif", default=None,
+                   help="re-simulate one episode (--episode) and write it as a film (.gif or "
+                        ".mp4): every shot's flight, every move, beside the side panel")
+    p.add_argument("--episode", type=int, default=0, metavar="N",
+                   help="which episode --render films, counting from 0 over the logs given "
+                        "(default 0)")
+    p.add_argument("--fps", type=float, default=15,
+                   help="frames per simulated second of the --render film (default 15)")
+    p.add_argument("--json", action="store_true", help="print the summary as JSON")
+    p.set_defaults(func=run)
+
+
+def _add_estimate_options(p) -> None:
+    """The options of ``--estimate``: prior, support, level, template, hidden and EM ones."""
     p.add_argument("--prior", type=float, default=DEFAULT_PRIOR,
                    help=f"symmetric Dirichlet prior per row entry (default {DEFAULT_PRIOR})")
     p.add_argument("--support", choices=SUPPORTS, default="observed",
@@ -70,23 +92,6 @@ def register(sub) -> None:
     p.add_argument("--report", metavar="OUT.json", default=None,
                    help="where the JSON report goes (default: OUT.estimate.json beside the "
                         "spec)")
-    p.add_argument("--include-incomplete", action="store_true",
-                   help="also count episodes with no /episode_end (salvaged from a killed run)")
-    p.add_argument("--skip-bad", action="store_true",
-                   help="skip damaged files (one line each on stderr) instead of stopping")
-    p.add_argument("--verify", action="store_true",
-                   help="re-play every episode from its seed and actions in its recorded game "
-                        "and report any difference")
-    p.add_argument("--render", metavar="OUT.gif", default=None,
-                   help="re-simulate one episode (--episode) and write it as a film (.gif or "
-                        ".mp4): every shot's flight, every move, beside the side panel")
-    p.add_argument("--episode", type=int, default=0, metavar="N",
-                   help="which episode --render films, counting from 0 over the logs given "
-                        "(default 0)")
-    p.add_argument("--fps", type=float, default=15,
-                   help="frames per simulated second of the --render film (default 15)")
-    p.add_argument("--json", action="store_true", help="print the summary as JSON")
-    p.set_defaults(func=run)
 
 
 def _mean_se(values: list[float]) -> tuple[float, float | None]:
@@ -161,26 +166,16 @@ def _with_se(mean: float, se: float | None, n: int) -> str:
 
 def _render(args, episodes: list[EpisodeLog]) -> None:
     """Film episode ``--episode`` through the exact replay, with the recorded beliefs."""
-    from coop_sa.play import registry
-    from coop_sa.view.film import Film, check_output
-    from coop_sa.view.panel import belief_at
+    from coop_sa.view.film import Film, check_output, filming_game
 
     check_output(args.render, args.fps)
     if not 0 <= args.episode < len(episodes):
         raise CoopSAError(f"--episode {args.episode}: the logs hold episodes 0.."
                           f"{len(episodes) - 1}")
     ep = episodes[args.episode]
-    game = registry.resolve("games", str(ep.header.get("game")))
-    env = game(**{**(ep.header.get("game_args") or {}), "render_mode": "rgb_array",
-                  "fps": max(1, round(args.fps))})
-    film = Film()
-    chooser = str(ep.header.get("arbiter", ""))
-
-    def on_step(rec: dict, env_) -> None:
-        film.add_game_step(env_, rec["agent"], chooser, belief_at(ep.beliefs, rec["index"]),
-                           belief_at(ep.beliefs, rec["index"] + 1))
-
-    problems = replay_episode(env, ep, on_step=on_step)
+    env = filming_game(str(ep.header.get("game")), ep.header.get("game_args") or {}, args.fps)
+    film = Film(chooser=str(ep.header.get("arbiter", "")))
+    problems = replay_episode(env, ep, subscribers=[film])
     env.close()
     if problems:
         raise CoopSAError(f"{ep.path}: episode {args.episode} does not replay exactly "
@@ -199,7 +194,7 @@ def _verify(episodes: list[EpisodeLog]) -> int:
         args = ep.header.get("game_args") or {}
         key = (game, json.dumps(args, sort_keys=True))
         if key not in envs:
-            envs[key] = registry.resolve("games", str(game))(**args)
+            envs[key] = registry.build("games", str(game), args)
         problems = replay_episode(envs[key], ep)
         if problems:
             bad += 1
