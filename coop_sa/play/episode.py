@@ -199,15 +199,12 @@ def reset_operators(env: Any, operators: dict[str, Any], agents: list[str],
 
 def arbiter_decides(arbiter: Any) -> Callable[[str, Any], int]:
     """``decide(state, observation)``: the arbiter's choice, checked to be an index."""
-    if getattr(arbiter, "reads_observation", False):
-        def decide(state: str, obs: Any) -> int:
-            mask = obs.get("action_mask") if isinstance(obs, dict) else None
-            return _choice(_call(ARBITER, arbiter, "act", state, mask, observation=obs),
-                           arbiter)
-    else:
-        def decide(state: str, obs: Any) -> int:
-            mask = obs.get("action_mask") if isinstance(obs, dict) else None
-            return _choice(_call(ARBITER, arbiter, "act", state, mask), arbiter)
+    reads = getattr(arbiter, "reads_observation", False)
+
+    def decide(state: str, obs: Any) -> int:
+        mask = obs.get("action_mask") if isinstance(obs, dict) else None
+        extra = {"observation": obs} if reads else {}
+        return _choice(_call(ARBITER, arbiter, "act", state, mask, **extra), arbiter)
     return decide
 
 

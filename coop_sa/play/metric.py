@@ -16,18 +16,21 @@ from coop_sa.errors import PluginError
 RETURN = "return"
 
 
+def _metadata(env: Any) -> dict:
+    return getattr(getattr(env, "unwrapped", env), "metadata", {})
+
+
 def game_metric(env: Any) -> str:
     """The metric a game declares (``metadata["metric"]``: a key of its ``episode_info()``),
     else ``"return"``."""
-    return str(getattr(getattr(env, "unwrapped", env), "metadata", {}).get("metric", RETURN))
+    return str(_metadata(env).get("metric", RETURN))
 
 
 def metric_name(env: Any, metric: str) -> str:
     """How ``metric`` is named in print: itself, or for the return the game's reward name."""
     if metric != RETURN:
         return metric
-    return str(getattr(getattr(env, "unwrapped", env), "metadata", {}).get("reward_name",
-                                                                           "reward"))
+    return str(_metadata(env).get("reward_name", "reward"))
 
 
 def episode_metric(result: Any, metric: str, game: str) -> float:
